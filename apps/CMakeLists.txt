@@ -1,0 +1,1 @@
+# The phigamma command-line program (thin: parse, build, call the library, write files).

@@ -1,0 +1,25 @@
+# The phigamma library: physics core (no I/O) in layers, plus the io layer on top.
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_library(phigamma_core
+  geometry/box.cpp
+  geometry/image_shifts.cpp
+  geometry/focus_segment.cpp
+  geometry/segment_distance.cpp
+  geometry/segment_intersection.cpp
+  geometry/pair_images.cpp
+  geometry/broad_phase.cpp
+  model/packing.cpp
+  model/terms.cpp
+  model/energy.cpp
+  model/stress.cpp
+  model/affine.cpp
+  model/neighbour_list.cpp
+  model/contact_network.cpp
+)
+target_include_directories(phigamma_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                                ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_features(phigamma_core PUBLIC cxx_std_20)
+target_link_libraries(phigamma_core PUBLIC Eigen3::Eigen GSL::gsl PRIVATE CGAL::CGAL)
+target_compile_options(phigamma_core PRIVATE -Wall -Wextra)
+add_library(phigamma::core ALIAS phigamma_core)

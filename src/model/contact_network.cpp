@@ -1,0 +1,148 @@
+// Contact networks, contact types and counting.
+#include "model/contact_network.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace phigamma {
+
+Network network_of(const std::vector<Term>& active) {
+  Network n;
+  n.terms.reserve(active.size());
+  for (const Term& t : active) n.terms.push_back(t.state());
+  std::sort(n.terms.begin(), n.terms.end());
+  n.terms.erase(std::unique(n.terms.begin(), n.terms.end()), n.terms.end());
+  return n;
+}
+
+Network canonical_network(const Network& net, const Packing& p) {
+  Network out;
+  out.terms.reserve(net.terms.size());
+  for (TermState s : net.terms) {
+    // d = r_B - r_A + S(m) = w_B - w_A + S(m + o_B - o_A) with w_k = r_k - S(o_k).
+    const Eigen::Vector2i oA = p.box.cell_of(p.centre(s.key.A));
+    const Eigen::Vector2i oB = p.box.cell_of(p.centre(s.key.B));
+    s.key.shift.m1 += oB.x() - oA.x();
+    s.key.shift.m2 += oB.y() - oA.y();
+    out.terms.push_back(s);
+  }
+  std::sort(out.terms.begin(), out.terms.end());
+  return out;
+}
+
+std::string signature(const Network& net) {
+  std::ostringstream os;
+  bool first = true;
+  for (const TermState& s : net.terms) {
+    if (!first) os << ';';
+    first = false;
+    if (s.key.a == 0) {
+      os << s.key.A << '-' << s.key.B;
+    } else {
+      os << s.key.A << '>' << s.key.B << ':' << (s.key.a > 0 ? '+' : '-') << ':';
+      if (s.interior) {
+        os << 'm';
+      } else {
+        os << 'e' << (s.end > 0 ? '+' : '-');
+      }
+    }
+    os << '@' << s.key.shift.m1 << ',' << s.key.shift.m2;
+  }
+  return os.str();
+}
+
+namespace {
+
+/// The pair image a term belongs to, oriented i <= j (self images: canonical sign of the shift).
+struct PairKey {
+  int i, j, m1, m2;
+  auto operator<=>(const PairKey&) const = default;
+};
+
+PairKey pair_of(const TermKey& k) {
+  PairKey p{k.A, k.B, k.shift.m1, k.shift.m2};
+  const bool flip = k.A > k.B || (k.A == k.B && !(k.shift.m2 > 0 || (k.shift.m2 == 0 && k.shift.m1 > 0)));
+  if (flip) p = {k.B, k.A, -k.shift.m1, -k.shift.m2};
+  return p;
+}
+
+}  // namespace
+
+std::vector<Contact> contacts_of(const Network& net, Shape shape) {
+  std::vector<Contact> out;
+  if (shape == Shape::disk) {
+    for (const TermState& s : net.terms) out.push_back({s.key.A, s.key.B, false, {s}});
+    return out;
+  }
+  std::set<TermState> present(net.terms.begin(), net.terms.end());
+  std::set<TermState> used;
+  for (const TermState& s : net.terms) {
+    if (used.count(s)) continue;
+    Contact c{s.key.A, s.key.B, !s.interior, {s}};
+    if (!s.interior) {
+      // Coincident partner: focus `end` of A against the segment of B, clamped at end a of B.
+      const TermState partner{{s.key.B, s.key.A, s.end, {-s.key.shift.m1, -s.key.shift.m2}},
+                              false, s.key.a};
+      if (!(partner == s) && present.count(partner) && !used.count(partner)) {
+        c.terms.push_back(partner);
+        used.insert(partner);
+      }
+    }
+    used.insert(s);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+ContactCounts count_contacts(const Network& net, Shape shape) {
+  ContactCounts c;
+  const std::vector<Contact> contacts = contacts_of(net, shape);
+  c.constraints = static_cast<int>(contacts.size());
+  if (shape == Shape::disk) {
+    c.total = c.constraints;
+    return c;
+  }
+  // Interior terms per pair image and direction, to find middle-middle pairs.
+  std::map<PairKey, std::pair<int, int>> interior;  // (A == i, A == j) counts
+  for (const Contact& k : contacts) {
+    if (k.end_end) {
+      ++c.end_end;
+      continue;
+    }
+    const TermKey& key = k.terms.front().key;
+    const PairKey pk = pair_of(key);
+    auto& cnt = interior[pk];
+    const bool from_i = key.A == pk.i && (key.A != key.B || (key.shift.m1 == pk.m1 && key.shift.m2 == pk.m2));
+    (from_i ? cnt.first : cnt.second) += 1;
+  }
+  for (const auto& [pk, cnt] : interior) {
+    const int mm = std::min(cnt.first, cnt.second);
+    c.middle_middle += mm;
+    c.end_middle += cnt.first + cnt.second - 2 * mm;
+  }
+  c.total = c.end_end + c.end_middle + c.middle_middle;
+  return c;
+}
+
+NetworkDiff diff(const Network& before, const Network& after) {
+  NetworkDiff d;
+  std::map<TermKey, TermState> b, a;
+  for (const auto& s : before.terms) b[s.key] = s;
+  for (const auto& s : after.terms) a[s.key] = s;
+  for (const auto& [k, s] : b) {
+    auto it = a.find(k);
+    if (it == a.end()) {
+      d.removed.push_back(s);
+    } else if (!(it->second == s)) {
+      d.retyped.push_back(it->second);
+    }
+  }
+  for (const auto& [k, s] : a) {
+    if (!b.count(k)) d.added.push_back(s);
+  }
+  return d;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,41 @@
+// Energy, gradient and Hessian of a set of evaluated terms (MODEL.md sections 3-4).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "model/terms.hpp"
+
+namespace phigamma {
+
+/// U = sum over terms of V(r) [epsilon].
+double energy(const std::vector<Term>& terms);
+/// dU/dq (length n_dof): minus the forces and torques.
+Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof);
+
+/// Which part of the Hessian to assemble (MODEL.md section 9): H = H_s + H_p with the stiffness
+/// matrix H_s = sum V'' grad r grad r^T and the stress matrix H_p = sum V' Hess r.
+enum class HessianPart { full, stiffness, stress };
+
+/// d2U/dq2, dense (terms must have been evaluated with their Hessians).
+Eigen::MatrixXd hessian_dense(const std::vector<Term>& terms, int n_dof,
+                              HessianPart part = HessianPart::full);
+/// d2U/dq2 as a sparse matrix (both triangles).
+Eigen::SparseMatrix<double> hessian_sparse(const std::vector<Term>& terms, int n_dof,
+                                           HessianPart part = HessianPart::full);
+
+/// The local-to-global map of one term: zeta = (d_x, d_y, theta_A, theta_B) depends on q through
+/// at most six entries (zeta index, global dof, coefficient), MODEL.md section 4.
+struct ScatterEntry {
+  int zeta;
+  int dof;
+  double coeff;
+};
+int scatter_entries(const Term& t, std::array<ScatterEntry, 6>& out);
+
+/// Add the local vector v (in zeta) of a term to a global vector.
+void scatter_add(const Term& t, const Vec4& v, Eigen::VectorXd& global);
+
+}  // namespace phigamma
