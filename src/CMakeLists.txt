@@ -23,3 +23,5 @@ target_compile_features(phigamma_core PUBLIC cxx_std_20)
 target_link_libraries(phigamma_core PUBLIC Eigen3::Eigen GSL::gsl PRIVATE CGAL::CGAL)
 target_compile_options(phigamma_core PRIVATE -Wall -Wextra)
 add_library(phigamma::core ALIAS phigamma_core)
+
+add_subdirectory(io)
