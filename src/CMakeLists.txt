@@ -16,6 +16,15 @@ add_library(phigamma_core
   model/affine.cpp
   model/neighbour_list.cpp
   model/contact_network.cpp
+  model/crossings.cpp
+  minimize/fire.cpp
+  minimize/newton.cpp
+  minimize/packing_objective.cpp
+  minimize/relax.cpp
+  mechanics/rattlers.cpp
+  mechanics/state_summary.cpp
+  protocols/initial_condition.cpp
+  protocols/compression.cpp
 )
 target_include_directories(phigamma_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -5,12 +5,11 @@
 
 namespace phigamma {
 
-FocusSegment focus_segment(const Eigen::Vector2d& d, double theta_A, double theta_B, double l_A,
-                           double l_B, int a, Projection mode, int end, bool want_hessian) {
+FocusSegment focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& uA,
+                           const Eigen::Vector2d& uB, double l_A, double l_B, int a, Projection mode,
+                           int end, bool want_hessian) {
   FocusSegment g;
-  const Eigen::Vector2d uA(std::cos(theta_A), std::sin(theta_A));
   const Eigen::Vector2d uAp(-uA.y(), uA.x());
-  const Eigen::Vector2d uB(std::cos(theta_B), std::sin(theta_B));
   const Eigen::Vector2d uBp(-uB.y(), uB.x());
   const double alB = a * l_B;
   const Eigen::Vector2d w = d + alB * uB;
@@ -61,6 +60,12 @@ FocusSegment focus_segment(const Eigen::Vector2d& d, double theta_A, double thet
     g.hess(3, 3) += -alB * g.n.dot(uB);
   }
   return g;
+}
+
+FocusSegment focus_segment(const Eigen::Vector2d& d, double theta_A, double theta_B, double l_A,
+                           double l_B, int a, Projection mode, int end, bool want_hessian) {
+  return focus_segment(d, {std::cos(theta_A), std::sin(theta_A)}, {std::cos(theta_B), std::sin(theta_B)},
+                       l_A, l_B, a, mode, end, want_hessian);
 }
 
 }  // namespace phigamma

@@ -29,10 +29,14 @@ struct FocusSegment {
   Mat4 hess;              ///< d2r/dzeta2 (only if requested)
 };
 
-/// Evaluate the term geometry. d = r_B - r_A (imaged), a = +/-1 selects the focus of B, l_A, l_B are
-/// the half-lengths (0 for disks, which gives the plain centre distance). For Projection::clamped,
-/// `end` (+1/-1) selects the end of A. The interior Hessian uses the closed form of MODEL.md (the
-/// difference form loses eps_mach / r^2).
+/// Evaluate the term geometry. d = r_B - r_A (imaged), u_A = (cos theta_A, sin theta_A) and u_B the
+/// unit axes, a = +/-1 selects the focus of B, l_A, l_B are the half-lengths (0 for disks, which
+/// gives the plain centre distance). For Projection::clamped, `end` (+1/-1) selects the end of A.
+/// The interior Hessian uses the closed form of MODEL.md (the difference form loses eps_mach / r^2).
+FocusSegment focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& u_A,
+                           const Eigen::Vector2d& u_B, double l_A, double l_B, int a, Projection mode,
+                           int end, bool want_hessian);
+/// Convenience form taking the angles theta_A, theta_B [rad].
 FocusSegment focus_segment(const Eigen::Vector2d& d, double theta_A, double theta_B, double l_A,
                            double l_B, int a, Projection mode, int end, bool want_hessian);
 

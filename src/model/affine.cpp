@@ -32,7 +32,7 @@ void scale_to_phi(Packing& p, double phi) { apply_scaling(p, std::sqrt(packing_f
 
 Vec4 zeta_velocity(const Term& t, int field) {
   if (field == field_shear) {
-    const double sA = std::sin(t.theta_A), sB = std::sin(t.theta_B);
+    const double sA = t.u_A.y(), sB = t.u_B.y();
     return {t.d.y(), 0.0, -sA * sA, -sB * sB};
   }
   return {t.d.x(), t.d.y(), 0.0, 0.0};
@@ -43,8 +43,9 @@ namespace {
 /// Second derivative of zeta along fields (mu, nu) (MODEL.md section 6; shear and scaling commute).
 Vec4 zeta_acceleration(const Term& t, int mu, int nu) {
   if (mu == field_shear && nu == field_shear) {
-    const double sA = std::sin(t.theta_A), sB = std::sin(t.theta_B);
-    return {0.0, 0.0, std::sin(2 * t.theta_A) * sA * sA, std::sin(2 * t.theta_B) * sB * sB};
+    const double sA = t.u_A.y(), sB = t.u_B.y();
+    const double s2A = 2 * t.u_A.x() * sA, s2B = 2 * t.u_B.x() * sB;  // sin 2 theta
+    return {0.0, 0.0, s2A * sA * sA, s2B * sB * sB};
   }
   if (mu == field_scaling && nu == field_scaling) return {t.d.x(), t.d.y(), 0.0, 0.0};
   return {t.d.y(), 0.0, 0.0, 0.0};
@@ -54,7 +55,7 @@ Vec4 zeta_acceleration(const Term& t, int mu, int nu) {
 Vec4 velocity_jacobian_T(const Term& t, int field) {
   const Vec4& g = t.g.grad;
   if (field == field_shear) {
-    return {0.0, g[0], -std::sin(2 * t.theta_A) * g[2], -std::sin(2 * t.theta_B) * g[3]};
+    return {0.0, g[0], -2 * t.u_A.x() * t.u_A.y() * g[2], -2 * t.u_B.x() * t.u_B.y() * g[3]};
   }
   return {g[0], g[1], 0.0, 0.0};
 }

@@ -6,7 +6,7 @@
 namespace phigamma {
 
 double r_gamma(const Term& t) {
-  const double sA = std::sin(t.theta_A), sB = std::sin(t.theta_B);
+  const double sA = t.u_A.y(), sB = t.u_B.y();
   return t.g.grad[0] * t.d.y() - t.g.grad[2] * sA * sA - t.g.grad[3] * sB * sB;
 }
 

@@ -42,6 +42,7 @@ struct Term {
   double sigma = 0;       ///< sigma_AB [sigma_s]
   Eigen::Vector2d d;      ///< r_B - r_A, imaged
   double theta_A = 0, theta_B = 0;
+  Eigen::Vector2d u_A, u_B;  ///< unit axes (cos theta, sin theta)
   FocusSegment g;         ///< r, n, s, interior, dr/dzeta, d2r/dzeta2
   double V = 0, dV = 0, d2V = 0;  ///< V(r), V'(r), V''(r)
   std::array<int, 3> dof_A{-1, -1, -1};  ///< indices of x_A, y_A, theta_A in q (-1: none)
@@ -60,5 +61,10 @@ std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& p
 std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian);
 /// Evaluate one term of p in a given projection mode (automatic, or frozen as in `state`).
 Term evaluate_term(const Packing& p, const TermKey& key, Projection mode, int end, bool hessian);
+/// The same with the unit axes of all particles precomputed (axes[i] = u_i).
+Term evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key,
+                   Projection mode, int end, bool hessian);
+/// u_i = (cos theta_i, sin theta_i) for every particle ((1, 0) for disks).
+std::vector<Eigen::Vector2d> particle_axes(const Packing& p);
 
 }  // namespace phigamma

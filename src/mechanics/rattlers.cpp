@@ -1,0 +1,127 @@
+// Rattler and slider detection: contact-count rule plus Hessian null space.
+#include "mechanics/rattlers.hpp"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "model/contact_network.hpp"
+#include "model/energy.hpp"
+
+namespace phigamma {
+
+std::vector<int> contacts_per_particle(const Packing& p, const std::vector<Term>& active,
+                                       const std::vector<char>& excluded) {
+  std::vector<int> count(p.N(), 0);
+  for (const Contact& c : contacts_of(network_of(active), p.shape)) {
+    if (excluded[c.i] || excluded[c.j]) continue;
+    ++count[c.i];
+    if (c.j != c.i) ++count[c.j];
+  }
+  return count;
+}
+
+std::vector<int> non_rattler_dofs(const Packing& p, const FloppyParticles& f) {
+  std::vector<int> dofs;
+  for (int i = 0; i < p.N(); ++i) {
+    if (f.rattler[i]) continue;
+    dofs.push_back(p.dof_x(i));
+    dofs.push_back(p.dof_y(i));
+    if (p.dof_theta(i) >= 0) dofs.push_back(p.dof_theta(i));
+  }
+  return dofs;
+}
+
+namespace {
+
+void apply_count_rule(const Packing& p, const std::vector<Term>& active, FloppyParticles& f) {
+  const int need = p.shape == Shape::disk ? 3 : 2;
+  for (bool changed = true; changed;) {
+    changed = false;
+    const std::vector<int> count = contacts_per_particle(p, active, f.rattler);
+    for (int i = 0; i < p.N(); ++i) {
+      if (!f.rattler[i] && count[i] < need) {
+        f.rattler[i] = 1;
+        changed = true;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>& active,
+                                      const RattlerOptions& opt) {
+  FloppyParticles f;
+  f.rattler.assign(p.N(), 0);
+  f.slider.assign(p.N(), 0);
+  apply_count_rule(p, active, f);
+  for (int round = 0; opt.use_null_space && round < p.N(); ++round) {
+    const std::vector<int> dofs = non_rattler_dofs(p, f);
+    const int n = static_cast<int>(dofs.size());
+    f.n_sliders = 0;
+    std::fill(f.slider.begin(), f.slider.end(), 0);
+    f.extra_zero_modes = 0;
+    if (n == 0) break;
+    const Eigen::MatrixXd Hfull = hessian_dense(active, p.n_dof());
+    Eigen::MatrixXd H(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) H(a, b) = Hfull(dofs[a], dofs[b]);
+    // Lift the two translations (over the non-rattlers) so that only non-trivial zero modes remain.
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 2);
+    for (int a = 0; a < n; ++a) {
+      const int d = dofs[a];
+      const int i = d / p.dof_per_particle(), c = d % p.dof_per_particle();
+      (void)i;
+      if (c < 2) T(a, c) = 1.0;
+    }
+    T.col(0).normalize();
+    T.col(1).normalize();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es0(H);
+    const double lmax = std::max(es0.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+    H += lmax * T * T.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+    const double tau = opt.zero_threshold * lmax;
+    std::vector<int> zero;
+    for (int k = 0; k < n; ++k) {
+      if (std::abs(es.eigenvalues()[k]) <= tau) zero.push_back(k);
+    }
+    Eigen::MatrixXd Z(n, zero.size());
+    for (size_t k = 0; k < zero.size(); ++k) Z.col(k) = es.eigenvectors().col(zero[k]);
+    // Per-particle tests: all dofs in the null space -> rattler; axial translation -> slider.
+    bool new_rattler = false;
+    int a = 0;
+    for (int i = 0; i < p.N(); ++i) {
+      if (f.rattler[i]) continue;
+      const int nd = p.dof_per_particle();
+      bool all_free = !zero.empty();
+      for (int c = 0; c < nd; ++c) {
+        const double w = zero.empty() ? 0.0 : Z.row(a + c).squaredNorm();
+        if (w < 1.0 - 1e-6) all_free = false;
+      }
+      if (all_free) {
+        f.rattler[i] = 1;
+        new_rattler = true;
+      } else if (p.shape == Shape::circulo_line && !zero.empty()) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e[a] = std::cos(p.theta(i));
+        e[a + 1] = std::sin(p.theta(i));
+        if ((Z.transpose() * e).squaredNorm() > 1.0 - 1e-6) {
+          f.slider[i] = 1;
+          ++f.n_sliders;
+        }
+      }
+      a += nd;
+    }
+    if (!new_rattler) {
+      f.extra_zero_modes = static_cast<int>(zero.size()) - f.n_sliders;
+      break;
+    }
+    apply_count_rule(p, active, f);
+  }
+  f.n_rattlers = 0;
+  for (char r : f.rattler) f.n_rattlers += r;
+  return f;
+}
+
+}  // namespace phigamma

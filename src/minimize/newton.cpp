@@ -1,0 +1,130 @@
+// Newton minimisation with pseudo-inverse (dense) or shifted LDLT (sparse) steps.
+#include "minimize/newton.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+
+namespace phigamma {
+
+PseudoInverseSolve pseudo_inverse_solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& b,
+                                        double threshold) {
+  PseudoInverseSolve out;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+  const Eigen::VectorXd& lam = es.eigenvalues();
+  const double tau = threshold * std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
+  const Eigen::VectorXd c = es.eigenvectors().transpose() * b;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(lam.size());
+  out.min_eigenvalue = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < lam.size(); ++k) {
+    if (std::abs(lam[k]) <= tau) {
+      ++out.zero_modes;
+      continue;
+    }
+    y[k] = c[k] / lam[k];
+    out.min_eigenvalue = std::min(out.min_eigenvalue, lam[k]);
+  }
+  out.x = es.eigenvectors() * y;
+  return out;
+}
+
+namespace {
+
+struct Step {
+  Eigen::VectorXd dq;
+  bool is_minimum = true;
+  bool ok = true;
+};
+
+Step newton_step(const SecondOrderEvaluation& e, const NewtonOptions& opt) {
+  Step s;
+  const int n = static_cast<int>(e.gradient.size());
+  double dmax = 0;
+  for (int k = 0; k < e.hessian.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(e.hessian, k); it; ++it)
+      if (it.row() == it.col()) dmax = std::max(dmax, std::abs(it.value()));
+  const double mu = opt.shift * std::max(dmax, 1e-300);
+  if (n <= opt.dense_limit) {
+    Eigen::MatrixXd A(e.hessian);
+    A.diagonal().array() += mu;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+    if (ldlt.info() != Eigen::Success) {
+      s.ok = false;
+      return s;
+    }
+    s.is_minimum = (ldlt.vectorD().array() > 0).all();
+    s.dq = ldlt.solve(-e.gradient);
+  } else {
+    Eigen::SparseMatrix<double> A = e.hessian;
+    for (int k = 0; k < n; ++k) A.coeffRef(k, k) += mu;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    if (ldlt.info() != Eigen::Success) {
+      s.ok = false;
+      return s;
+    }
+    s.is_minimum = (ldlt.vectorD().array() > 0).all();
+    s.dq = ldlt.solve(-e.gradient);
+  }
+  s.ok = s.dq.allFinite();
+  return s;
+}
+
+}  // namespace
+
+NewtonResult newton_minimize(const HessianObjective& f, Eigen::VectorXd& q, const NewtonOptions& opt) {
+  NewtonResult res;
+  SecondOrderEvaluation e = f(q);
+  auto max_abs = [](const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; };
+  res.energy = e.energy;
+  res.max_force = max_abs(e.gradient);
+  for (int it = 0;; ++it) {
+    res.iterations = it;
+    if (!std::isfinite(res.max_force)) {
+      res.message = "non-finite gradient";
+      return res;
+    }
+    if (res.max_force < opt.force_tol) {
+      // Check the curvature at the converged point too.
+      res.is_minimum = newton_step(e, opt).is_minimum;
+      res.converged = true;
+      return res;
+    }
+    if (it >= opt.max_iterations) {
+      res.message = "iteration limit reached";
+      return res;
+    }
+    const Step s = newton_step(e, opt);
+    res.is_minimum = s.is_minimum;
+    if (!s.ok) {
+      res.message = "linear solve failed";
+      return res;
+    }
+    // Backtracking on the gradient norm: the Newton step is exact for the piecewise-quadratic
+    // energy away from contact changes, so alpha = 1 is almost always accepted.
+    const double g0 = e.gradient.norm();
+    bool accepted = false;
+    for (double alpha = 1.0; alpha > 1e-4; alpha *= 0.5) {
+      const Eigen::VectorXd trial = q + alpha * s.dq;
+      SecondOrderEvaluation et = f(trial);
+      if (et.gradient.norm() < g0) {
+        q = trial;
+        e = std::move(et);
+        accepted = true;
+        break;
+      }
+    }
+    res.energy = e.energy;
+    res.max_force = max_abs(e.gradient);
+    if (!accepted) {
+      res.converged = res.max_force < opt.force_tol;
+      res.message = res.converged ? "" : "stagnated at the round-off floor or off a minimum";
+      res.is_minimum = newton_step(e, opt).is_minimum;
+      return res;
+    }
+  }
+}
+
+}  // namespace phigamma

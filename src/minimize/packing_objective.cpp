@@ -1,0 +1,38 @@
+// Packing objectives for the minimisers.
+#include "minimize/packing_objective.hpp"
+
+#include "model/energy.hpp"
+#include "model/terms.hpp"
+
+namespace phigamma {
+
+GradientObjective gradient_objective(const Packing& p, NeighbourList& nl) {
+  return [work = p, &nl](const Eigen::VectorXd& q, Eigen::VectorXd& grad) mutable {
+    work.q = q;
+    const auto terms = active_terms(work, nl.pairs(work), false);
+    grad = gradient(terms, work.n_dof());
+    return energy(terms);
+  };
+}
+
+HessianObjective hessian_objective(const Packing& p, NeighbourList& nl) {
+  return [work = p, &nl](const Eigen::VectorXd& q) mutable {
+    work.q = q;
+    const auto terms = active_terms(work, nl.pairs(work), true);
+    SecondOrderEvaluation e;
+    e.energy = energy(terms);
+    e.gradient = gradient(terms, work.n_dof());
+    e.hessian = hessian_sparse(terms, work.n_dof());
+    return e;
+  };
+}
+
+Eigen::VectorXd inverse_masses(const Packing& p) {
+  Eigen::VectorXd m = Eigen::VectorXd::Ones(p.n_dof());
+  for (int i = 0; i < p.N(); ++i) {
+    if (p.dof_theta(i) >= 0) m[p.dof_theta(i)] = 1.0 / capsule_inertia(p.sigma[i], p.half_length[i]);
+  }
+  return m;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,38 @@
+// Relaxation at fixed box: FIRE to a near-minimum, then Newton to round-off force balance.
+#pragma once
+
+#include <string>
+
+#include "minimize/fire.hpp"
+#include "minimize/newton.hpp"
+#include "model/packing.hpp"
+
+namespace phigamma {
+
+struct RelaxOptions {
+  FireOptions fire;      ///< fire.force_tol is the final tolerance when Newton is not used
+  NewtonOptions newton;
+  bool use_newton = true;
+  /// FIRE hands over to Newton once max |force| < handover * (mean contact force |V'|): by then
+  /// the contact network is settled and Newton converges quadratically. Retried tighter (x 1e-3,
+  /// twice) if Newton fails or ends off a minimum.
+  double handover = 1e-4;
+  /// Unjammed: stop when U/N < unjammed_energy_per_particle [epsilon] (MODEL.md / issue 2: at
+  /// U/N < 1e-20 the overlaps are ~1e-10 and P ~ 1e-10, far below any target pressure).
+  double unjammed_energy_per_particle = 1e-20;
+};
+
+struct RelaxResult {
+  bool converged = false;
+  bool jammed = false;     ///< U/N above the unjammed threshold at the end
+  long fire_iterations = 0;
+  int newton_iterations = 0;
+  double energy = 0;
+  double max_force = 0;    ///< final max |dU/dq| component (forces and torques)
+  std::string message;
+};
+
+/// Relax p in place at its box. Never throws on non-convergence: see the result.
+RelaxResult relax(Packing& p, const RelaxOptions& opt = {});
+
+}  // namespace phigamma

@@ -1,0 +1,113 @@
+// Compression protocol of the seed paper: step, relax, measure, halve on overshoot.
+#include "protocols/compression.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "model/affine.hpp"
+#include "model/crossings.hpp"
+#include "model/neighbour_list.hpp"
+#include "model/stress.hpp"
+#include "model/terms.hpp"
+
+namespace phigamma {
+
+double pressure_of(const Packing& p) {
+  return pressure(active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false), p.box);
+}
+
+CompressionResult compress_to_pressure(const Packing& start, double P_t, const CompressionOptions& opt,
+                                       const CompressionObserver& observer) {
+  if (!(P_t > 0) || !std::isfinite(P_t)) {
+    throw std::invalid_argument("target pressure must be positive and finite");
+  }
+  CompressionResult res;
+  res.target = P_t;
+  Packing cur = start;
+  auto relax_and_measure = [&](Packing& p, double& P) {
+    const RelaxResult rr = relax(p, opt.relax);
+    res.fire_iterations += rr.fire_iterations;
+    res.newton_iterations += rr.newton_iterations;
+    res.max_force = rr.max_force;
+    P = rr.jammed ? pressure_of(p) : 0.0;
+    if (!rr.converged) res.message = rr.message;
+    return rr.converged;
+  };
+  double P_cur = 0;
+  if (!relax_and_measure(cur, P_cur)) {
+    res.packing = cur;
+    return res;
+  }
+  // Compress while below the target; if the start is above it, decompress with the mirror rule.
+  const double direction = P_cur <= P_t ? 1.0 : -1.0;
+  double step = opt.dphi_over_phi;
+  auto on_far_side = [&](double P) { return direction > 0 ? P > P_t : P < P_t; };
+  double max_force_cur = res.max_force;
+  while (std::abs(P_cur - P_t) >= opt.pressure_tol * P_t) {
+    if (res.steps >= opt.max_steps || step < 1e-15) {
+      res.message = "compression did not reach the target pressure (step " + std::to_string(step) +
+                    ", P = " + std::to_string(P_cur) + ")";
+      res.packing = cur;
+      res.pressure = P_cur;
+      return res;
+    }
+    ++res.steps;
+    Packing trial = cur;
+    scale_to_phi(trial, packing_fraction(cur) * (1.0 + direction * step));
+    double P_trial = 0;
+    const bool ok = relax_and_measure(trial, P_trial);
+    if (observer && !observer(res.steps, packing_fraction(trial), P_trial)) {
+      res.message = "aborted";
+      res.packing = cur;
+      return res;
+    }
+    if (!ok) {
+      res.packing = cur;
+      res.pressure = P_cur;
+      return res;
+    }
+    if (on_far_side(P_trial) && std::abs(P_trial - P_t) >= opt.pressure_tol * P_t) {
+      step *= 0.5;
+      ++res.halvings;
+      continue;
+    }
+    cur = std::move(trial);
+    P_cur = P_trial;
+    max_force_cur = res.max_force;
+  }
+  res.packing = cur;
+  res.pressure = P_cur;
+  res.max_force = max_force_cur;
+  if (has_crossed_segments(cur)) {
+    res.message = "the packing has crossed segments (a spurious minimum of the contact model)";
+    return res;
+  }
+  res.converged = true;
+  return res;
+}
+
+std::vector<double> log_spaced(double lo, double hi, int n) {
+  if (n < 1 || !(lo > 0) || !(hi >= lo)) {
+    throw std::invalid_argument("pressure range must satisfy 0 < P_lo <= P_hi and n >= 1");
+  }
+  std::vector<double> out(n);
+  for (int k = 0; k < n; ++k) {
+    out[k] = n == 1 ? lo : std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / (n - 1));
+  }
+  return out;
+}
+
+std::vector<CompressionResult> pressure_ladder(const Packing& start, const std::vector<double>& targets,
+                                               const CompressionOptions& opt,
+                                               const CompressionObserver& observer) {
+  std::vector<CompressionResult> out;
+  Packing cur = start;
+  for (double P_t : targets) {
+    out.push_back(compress_to_pressure(cur, P_t, opt, observer));
+    if (!out.back().converged) break;
+    cur = out.back().packing;
+  }
+  return out;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,57 @@
+// Quasistatic isotropic compression to a target pressure, as in the seed paper (Sec. II), and the
+// pressure ladder built on it.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "minimize/relax.hpp"
+#include "model/packing.hpp"
+
+namespace phigamma {
+
+struct CompressionOptions {
+  double dphi_over_phi = 2e-3;  ///< affine compression step Delta phi / phi (paper: 2e-3)
+  double pressure_tol = 1e-5;   ///< stop at |P - P_t| / P_t < pressure_tol (paper: 1e-5)
+  long max_steps = 1'000'000;   ///< compression trials before giving up
+  RelaxOptions relax;
+};
+
+struct CompressionResult {
+  bool converged = false;
+  Packing packing;
+  double pressure = 0;       ///< P of the returned packing
+  double target = 0;
+  long steps = 0;            ///< compression trials (accepted + rejected)
+  long halvings = 0;         ///< overshoots (step halved)
+  long fire_iterations = 0;
+  long newton_iterations = 0;
+  double max_force = 0;      ///< max |force/torque component| of the returned packing
+  std::string message;
+};
+
+/// Progress: (trial, phi, P) - return false to abort.
+using CompressionObserver = std::function<bool(long, double, double)>;
+
+/// Compress (or decompress, if it starts above the target) in affine steps of Delta phi / phi,
+/// relaxing (FIRE + Newton) after each; on overshoot return to the previous state and halve the
+/// step; stop at |P - P_t| / P_t < tol. Refuses (converged = false) a packing with crossed cores.
+/// Throws std::invalid_argument for P_t <= 0.
+CompressionResult compress_to_pressure(const Packing& start, double target_pressure,
+                                       const CompressionOptions& opt = {},
+                                       const CompressionObserver& observer = {});
+
+/// Log-spaced targets from P_lo to P_hi inclusive (n >= 1 points; n = 1 gives {P_lo}).
+std::vector<double> log_spaced(double P_lo, double P_hi, int n);
+
+/// Successive compressions through increasing targets, each starting from the previous packing;
+/// every packing is kept. Stops at the first failure (its result is the last element).
+std::vector<CompressionResult> pressure_ladder(const Packing& start, const std::vector<double>& targets,
+                                               const CompressionOptions& opt = {},
+                                               const CompressionObserver& observer = {});
+
+/// P of a packing as it is (no relaxation).
+double pressure_of(const Packing& p);
+
+}  // namespace phigamma
