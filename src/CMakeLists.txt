@@ -23,6 +23,11 @@ add_library(phigamma_core
   minimize/relax.cpp
   mechanics/rattlers.cpp
   mechanics/state_summary.cpp
+  mechanics/linear_response.cpp
+  mechanics/strain_steps.cpp
+  mechanics/appendix_modulus.cpp
+  mechanics/modes.cpp
+  mechanics/modulus_report.cpp
   protocols/initial_condition.cpp
   protocols/compression.cpp
 )

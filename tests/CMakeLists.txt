@@ -11,6 +11,8 @@ endfunction()
 phigamma_test(test_model_energy model/test_energy.cpp)
 phigamma_test(test_model_stress model/test_stress.cpp)
 phigamma_test(test_model_affine model/test_affine.cpp)
+phigamma_test(test_model_terms model/test_terms.cpp)
+phigamma_test(test_model_contact_network model/test_contact_network.cpp)
 
 add_subdirectory(geometry)
 add_subdirectory(io)

@@ -6,18 +6,17 @@
 namespace phigamma {
 
 Eigen::Vector2i Box::cell_of(const Eigen::Vector2d& r) const {
+  // A point within edge_tolerance below a cell edge belongs to the cell above it: then the
+  // round-off of subtracting the lattice vector (~1e-16) can never move wrap(r) out of cell (0, 0),
+  // so cell_of(wrap(r)) == (0, 0) holds exactly, which canonical contact networks rely on.
   const Eigen::Vector2d f = fractional(r);
-  return {static_cast<int>(std::floor(f.x())), static_cast<int>(std::floor(f.y()))};
+  return {static_cast<int>(std::floor(f.x() + edge_tolerance)),
+          static_cast<int>(std::floor(f.y() + edge_tolerance))};
 }
 
 Eigen::Vector2d Box::wrap(const Eigen::Vector2d& r) const {
   const Eigen::Vector2i m = cell_of(r);
-  Eigen::Vector2d w = r - shift(m.x(), m.y());
-  // Round-off can leave a coordinate at exactly 1 after subtraction; fold it back.
-  const Eigen::Vector2d f = fractional(w);
-  if (f.x() >= 1.0) w -= a1();
-  if (f.y() >= 1.0) w -= a2();
-  return w;
+  return r - shift(m.x(), m.y());
 }
 
 }  // namespace phigamma

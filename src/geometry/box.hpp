@@ -23,9 +23,11 @@ struct Box {
     const double f2 = r.y() / L;
     return {r.x() / L - gamma * f2, f2};
   }
-  /// Integer lattice indices (m1, m2) that bring r into the primary cell [0,1)^2 when subtracted.
+  /// Fractional coordinates of wrapped points lie in [-edge_tolerance, 1 - edge_tolerance).
+  static constexpr double edge_tolerance = 1e-12;
+  /// Integer lattice indices (m1, m2) that bring r into the primary cell when subtracted.
   Eigen::Vector2i cell_of(const Eigen::Vector2d& r) const;
-  /// r wrapped into the primary cell (fractional coordinates in [0,1)).
+  /// r wrapped into the primary cell: r - shift(cell_of(r)), with cell_of(wrap(r)) == (0, 0).
   Eigen::Vector2d wrap(const Eigen::Vector2d& r) const;
 };
 

@@ -1,1 +1,5 @@
 # Tests of src/geometry.
+phigamma_test(test_geometry_image_shifts test_image_shifts.cpp)
+phigamma_test(test_geometry_pair_images test_pair_images.cpp)
+phigamma_test(test_geometry_segment_intersection test_segment_intersection.cpp)
+

@@ -1,1 +1,11 @@
 # Tests of src/io.
+# Suite names start with "io_" so that `ctest -R io` includes these tests and `-R ^io_` selects
+# exactly them (ctest matches the discovered GoogleTest names, not the target names).
+phigamma_test(test_io_atomic_file test_atomic_file.cpp)
+phigamma_test(test_io_h5_util test_h5_util.cpp)
+phigamma_test(test_io_provenance test_provenance.cpp)
+phigamma_test(test_io_packing_io test_packing_io.cpp)
+foreach(t test_io_atomic_file test_io_h5_util test_io_provenance test_io_packing_io)
+  target_link_libraries(${t} PRIVATE phigamma::io)
+  target_compile_options(${t} PRIVATE -Wall -Wextra)
+endforeach()

@@ -1,0 +1,71 @@
+// Linear response by a dense pseudo-inverse on the non-rattler space.
+#include "mechanics/linear_response.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include "model/energy.hpp"
+
+namespace phigamma {
+
+LinearResponse linear_response(const Packing& p, const std::vector<Term>& terms,
+                               const FloppyParticles& floppy, const LinearResponseOptions& opt) {
+  LinearResponse lr;
+  lr.area = p.box.area();
+  lr.phi = packing_fraction(p);
+  const AffineDerivatives ad = affine_derivatives(terms, p.n_dof());
+  lr.dU = ad.dU;
+  lr.d2U_affine = ad.d2U;
+  const std::vector<int> dofs = non_rattler_dofs(p, floppy);
+  const int n = static_cast<int>(dofs.size());
+  lr.nonaffine_velocity = {Eigen::VectorXd::Zero(p.n_dof()), Eigen::VectorXd::Zero(p.n_dof())};
+  lr.d2U_relaxed = ad.d2U;
+  if (n == 0) return lr;
+
+  const Eigen::MatrixXd Hfull = hessian_dense(terms, p.n_dof());
+  Eigen::MatrixXd H(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) H(a, b) = Hfull(dofs[a], dofs[b]);
+  // Projector onto the complement of the two translations of the non-rattlers.
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 2);
+  for (int a = 0; a < n; ++a) {
+    const int c = dofs[a] % p.dof_per_particle();
+    if (c < 2) T(a, c) = 1.0;
+  }
+  T.col(0).normalize();
+  T.col(1).normalize();
+  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - T * T.transpose();
+  const Eigen::MatrixXd PHP = Pi * H * Pi;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (PHP + PHP.transpose()));
+  const Eigen::VectorXd& lam = es.eigenvalues();
+  const double tau = opt.threshold * std::max(lam.cwiseAbs().maxCoeff(), 1e-300);
+
+  Eigen::MatrixXd Xi(n, 2);
+  for (int a = 0; a < n; ++a) {
+    Xi(a, 0) = ad.Xi[0][dofs[a]];
+    Xi(a, 1) = ad.Xi[1][dofs[a]];
+  }
+  const Eigen::MatrixXd C = es.eigenvectors().transpose() * Xi;  // n x 2
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, 2);
+  lr.min_eigenvalue = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    if (lam[k] <= tau) {
+      ++lr.dropped_modes;
+      lr.xi_on_dropped = std::max(lr.xi_on_dropped, C.row(k).cwiseAbs().maxCoeff());
+      if (lam[k] < -tau) lr.min_eigenvalue = std::min(lr.min_eigenvalue, lam[k]);
+      continue;
+    }
+    lr.min_eigenvalue = std::min(lr.min_eigenvalue, lam[k]);
+    Y.row(k) = C.row(k) / lam[k];
+  }
+  lr.dropped_modes -= 2;  // the translations are always dropped
+  const Eigen::MatrixXd V = es.eigenvectors() * Y;  // H^+ Xi
+  lr.d2U_relaxed = ad.d2U - Xi.transpose() * V;
+  for (int mu = 0; mu < 2; ++mu)
+    for (int a = 0; a < n; ++a) lr.nonaffine_velocity[mu][dofs[a]] = -V(a, mu);
+  return lr;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,33 @@
+// The modulus report: three routes to G plus counting.
+#include "mechanics/modulus_report.hpp"
+
+#include "mechanics/appendix_modulus.hpp"
+#include "mechanics/linear_response.hpp"
+#include "model/energy.hpp"
+#include "model/neighbour_list.hpp"
+
+namespace phigamma {
+
+ModulusReport modulus_report(const Packing& p, const StepOptions& steps) {
+  ModulusReport r;
+  const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), true);
+  const FloppyParticles floppy = find_floppy_particles(p, terms);
+  const LinearResponse lr = linear_response(p, terms, floppy);
+  r.G = lr.G();
+  r.G_affine = lr.G_affine();
+  r.G_nonaffine = lr.G_nonaffine();
+  r.G_affine_appendix = appendix_affine_modulus(terms, p.box);
+  r.B = lr.bulk_modulus();
+  r.P = lr.pressure();
+  r.Sigma = lr.shear_stress();
+  r.min_eigenvalue = lr.min_eigenvalue;
+  r.max_residual = terms.empty() ? 0.0 : gradient(terms, p.n_dof()).cwiseAbs().maxCoeff();
+  const StepDerivatives sd = step_derivatives(p, field_shear, steps);
+  r.numeric_valid = sd.valid;
+  r.numeric_message = sd.message;
+  r.G_numeric = sd.dSigma;
+  r.count = isostatic_count(p, terms, floppy);
+  return r;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,83 @@
+// Finite-step relaxed derivatives with Newton re-minimisation.
+#include "mechanics/strain_steps.hpp"
+
+#include <cmath>
+
+#include "minimize/packing_objective.hpp"
+#include "minimize/relax.hpp"
+#include "model/contact_network.hpp"
+#include "model/energy.hpp"
+#include "model/neighbour_list.hpp"
+#include "model/stress.hpp"
+
+namespace phigamma {
+namespace {
+
+struct Observed {
+  double U = 0, P = 0, Sigma = 0, residual = 0;
+  Network network;
+  bool converged = false;
+};
+
+Observed observe(const Packing& p) {
+  Observed o;
+  const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false);
+  o.U = energy(terms);
+  o.P = pressure(terms, p.box);
+  o.Sigma = shear_stress(terms, p.box);
+  o.residual = gradient(terms, p.n_dof()).cwiseAbs().maxCoeff();
+  o.network = network_of(terms);
+  return o;
+}
+
+Observed stepped(const Packing& base, int field, double h, const NewtonOptions& nopt) {
+  Packing p = base;
+  if (field == field_shear) {
+    apply_shear(p, h);
+  } else {
+    apply_scaling(p, std::exp(h));
+  }
+  NeighbourList nl;
+  const NewtonResult nr = newton_minimize(hessian_objective(p, nl), p.q, nopt);
+  Observed o = observe(p);
+  o.converged = nr.converged && nr.is_minimum;
+  return o;
+}
+
+}  // namespace
+
+StepDerivatives step_derivatives(const Packing& relaxed, int field, const StepOptions& opt) {
+  StepDerivatives out;
+  const Observed o0 = observe(relaxed);
+  out.max_residual = o0.residual;
+  out.network_unchanged = true;
+  bool converged = true;
+  double D[2][3];   // [delta, 2 delta][U, P, Sigma] central differences
+  double D2[2];
+  for (int k = 0; k < 2; ++k) {
+    const double h = opt.delta * (k + 1);
+    const Observed op = stepped(relaxed, field, h, opt.newton);
+    const Observed om = stepped(relaxed, field, -h, opt.newton);
+    converged = converged && op.converged && om.converged;
+    out.network_unchanged = out.network_unchanged && op.network == o0.network && om.network == o0.network;
+    out.max_residual = std::max({out.max_residual, op.residual, om.residual});
+    D[k][0] = (op.U - om.U) / (2 * h);
+    D[k][1] = (op.P - om.P) / (2 * h);
+    D[k][2] = (op.Sigma - om.Sigma) / (2 * h);
+    D2[k] = (op.U + om.U - 2 * o0.U) / (h * h);
+  }
+  auto rich = [](double d1, double d2) { return (4 * d1 - d2) / 3; };
+  out.dU = rich(D[0][0], D[1][0]);
+  out.dP = rich(D[0][1], D[1][1]);
+  out.dSigma = rich(D[0][2], D[1][2]);
+  out.d2U = rich(D2[0], D2[1]);
+  out.valid = converged && out.network_unchanged;
+  if (!converged) out.message = "re-minimisation after a step did not converge";
+  if (!out.network_unchanged) out.message = "the contact network changed within the step";
+  if (!out.valid) {
+    out.dU = out.dP = out.dSigma = out.d2U = std::nan("");
+  }
+  return out;
+}
+
+}  // namespace phigamma
