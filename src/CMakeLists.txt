@@ -25,6 +25,7 @@ add_library(phigamma_core
   mechanics/state_summary.cpp
   mechanics/linear_response.cpp
   mechanics/strain_steps.cpp
+  mechanics/network_margin.cpp
   mechanics/appendix_modulus.cpp
   mechanics/modes.cpp
   mechanics/modulus_report.cpp

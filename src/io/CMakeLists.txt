@@ -4,6 +4,8 @@ add_library(phigamma_io
   h5_util.cpp
   provenance.cpp
   packing_io.cpp
+  json_report.cpp
+  progress.cpp
 )
 # FindHDF5's HDF5::HDF5 carries ${HDF5_LIBRARIES}, which holds libhdf5_cpp as well as libhdf5
 # because the top level asks for COMPONENTS C CXX; its include dirs cover H5Cpp.h.

@@ -10,8 +10,9 @@
 
 namespace phigamma {
 
-LinearResponse linear_response(const Packing& p, const std::vector<Term>& terms,
+LinearResponse linear_response(const Packing& p, const std::vector<Term>& all_terms,
                                const FloppyParticles& floppy, const LinearResponseOptions& opt) {
+  const std::vector<Term> terms = backbone_terms(all_terms, floppy);
   LinearResponse lr;
   lr.area = p.box.area();
   lr.phi = packing_fraction(p);

@@ -51,7 +51,8 @@ struct LinearResponseOptions {
   double threshold = 1e-9;  ///< relative eigenvalue cut for H^+ (MODEL.md section 8)
 };
 
-/// `terms` are the active terms with Hessians; `floppy` the rattlers (their rows are dropped).
+/// `terms` are the active terms with Hessians; `floppy` the rattlers: their rows are dropped and
+/// their terms ignored (backbone_terms), so every quantity here belongs to the load-bearing network.
 LinearResponse linear_response(const Packing& p, const std::vector<Term>& terms,
                                const FloppyParticles& floppy, const LinearResponseOptions& opt = {});
 

@@ -52,7 +52,7 @@ Eigen::MatrixXd restricted(const Eigen::MatrixXd& M, const std::vector<int>& dof
 IsostaticCount isostatic_count(const Packing& p, const std::vector<Term>& terms,
                                const FloppyParticles& floppy, double zero_threshold) {
   IsostaticCount c;
-  c.contacts = count_contacts(network_of(terms), p.shape).constraints;
+  c.contacts = count_contacts(network_of(backbone_terms(terms, floppy)), p.shape).constraints;
   c.rattlers = floppy.n_rattlers;
   c.sliders = floppy.n_sliders;
   const std::vector<int> dofs = non_rattler_dofs(p, floppy);

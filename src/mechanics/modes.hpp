@@ -18,7 +18,7 @@ std::string to_string(ModeKind k);
 
 /// Isostatic counting: N_c = N_c^0 - N_q with N_c^0 = d_f N' - d + 1, N' = N - N_r - N_s / 3.
 struct IsostaticCount {
-  int contacts = 0;       ///< N_c (an end-end pair of coincident terms counts once)
+  int contacts = 0;       ///< N_c between non-rattlers (an end-end pair of coincident terms counts once)
   int rattlers = 0;       ///< N_r
   int sliders = 0;        ///< N_s
   int quartic_modes = 0;  ///< N_q = nullity(H_s on the non-rattler space) - 2 - N_s

@@ -16,7 +16,7 @@ ModulusReport modulus_report(const Packing& p, const StepOptions& steps) {
   r.G = lr.G();
   r.G_affine = lr.G_affine();
   r.G_nonaffine = lr.G_nonaffine();
-  r.G_affine_appendix = appendix_affine_modulus(terms, p.box);
+  r.G_affine_appendix = appendix_affine_modulus(backbone_terms(terms, floppy), p.box);
   r.B = lr.bulk_modulus();
   r.P = lr.pressure();
   r.Sigma = lr.shear_stress();
@@ -26,6 +26,7 @@ ModulusReport modulus_report(const Packing& p, const StepOptions& steps) {
   r.numeric_valid = sd.valid;
   r.numeric_message = sd.message;
   r.G_numeric = sd.dSigma;
+  r.numeric_step = sd.delta;
   r.count = isostatic_count(p, terms, floppy);
   return r;
 }

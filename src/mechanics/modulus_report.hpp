@@ -13,6 +13,7 @@ struct ModulusReport {
   double G = 0;            ///< linear response (dSigma/dgamma)_phi [epsilon/sigma_s^2]
   double G_numeric = 0;    ///< strain steps with re-minimisation (NaN if the network changed)
   bool numeric_valid = false;
+  double numeric_step = 0;  ///< strain step used for G_numeric
   std::string numeric_message;
   double G_affine = 0;     ///< (1/A) d2U/dgamma2 along the affine path
   double G_affine_appendix = 0;  ///< the same from the corrected Appendix formulas

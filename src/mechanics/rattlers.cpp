@@ -21,6 +21,15 @@ std::vector<int> contacts_per_particle(const Packing& p, const std::vector<Term>
   return count;
 }
 
+std::vector<Term> backbone_terms(const std::vector<Term>& terms, const FloppyParticles& f) {
+  std::vector<Term> out;
+  out.reserve(terms.size());
+  for (const Term& t : terms) {
+    if (!f.rattler[t.key.A] && !f.rattler[t.key.B]) out.push_back(t);
+  }
+  return out;
+}
+
 std::vector<int> non_rattler_dofs(const Packing& p, const FloppyParticles& f) {
   std::vector<int> dofs;
   for (int i = 0; i < p.N(); ++i) {

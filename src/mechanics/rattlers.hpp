@@ -33,6 +33,10 @@ struct RattlerOptions {
 FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>& active,
                                       const RattlerOptions& opt = {});
 
+/// The terms between non-rattlers: the load-bearing network. A rattler resting against a neighbour
+/// (overlap at round-off level) would otherwise add spurious stiffness V'' to H and Xi.
+std::vector<Term> backbone_terms(const std::vector<Term>& terms, const FloppyParticles& f);
+
 /// Degrees of freedom of the non-rattler particles (indices into q), in order.
 std::vector<int> non_rattler_dofs(const Packing& p, const FloppyParticles& f);
 

@@ -1,0 +1,27 @@
+// Registration of the subcommands of the phigamma program.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "io/provenance.hpp"
+
+namespace phigamma::app {
+
+/// Shared by all subcommands: the command line, for provenance.
+struct Context {
+  std::string command_line;
+  Provenance provenance(const nlohmann::ordered_json& config, long long seed = -1) const {
+    return {command_line, config.dump(), seed};
+  }
+};
+
+void add_jam(CLI::App& app, const Context& ctx);
+void add_eval(CLI::App& app, const Context& ctx);
+void add_relax(CLI::App& app, const Context& ctx);
+void add_modulus(CLI::App& app, const Context& ctx);
+void add_modes(CLI::App& app, const Context& ctx);
+
+}  // namespace phigamma::app
