@@ -21,6 +21,7 @@ add_library(phigamma_core
   minimize/newton.cpp
   minimize/packing_objective.cpp
   minimize/relax.cpp
+  minimize/relax_at_pressure.cpp
   mechanics/rattlers.cpp
   mechanics/state_summary.cpp
   mechanics/linear_response.cpp

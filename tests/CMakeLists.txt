@@ -16,3 +16,20 @@ phigamma_test(test_model_contact_network model/test_contact_network.cpp)
 
 add_subdirectory(geometry)
 add_subdirectory(io)
+
+# Expensive ensembles and large-N cases: run with `ctest -L slow`, excluded by `ctest -LE slow`.
+function(phigamma_slow_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE phigamma::core GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PHIGAMMA_TESTS_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT 3600)
+endfunction()
+
+phigamma_test(test_model_love_balance model/test_love_balance.cpp)
+
+add_subdirectory(minimize)
+add_subdirectory(protocols)
+add_subdirectory(mechanics)
+if(PHIGAMMA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

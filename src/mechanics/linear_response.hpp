@@ -48,7 +48,10 @@ struct LinearResponse {
 };
 
 struct LinearResponseOptions {
-  double threshold = 1e-9;  ///< relative eigenvalue cut for H^+ (MODEL.md section 8)
+  /// Relative eigenvalue cut for H^+. MODEL.md section 8 suggests 1e-9 lambda_max; that drops
+  /// genuine quartic modes at P = 1e-7 (lambda ~ 0.08 P ~ 8e-9, carrying Xi weight), a silent
+  /// 5e-5 error in G. Exact zero modes sit at ~1e-16 lambda_max, so 1e-12 separates them safely.
+  double threshold = 1e-12;
 };
 
 /// `terms` are the active terms with Hessians; `floppy` the rattlers: their rows are dropped and

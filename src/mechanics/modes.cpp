@@ -97,41 +97,61 @@ ModeAnalysis analyse_modes(const Packing& p, const std::vector<Term>& terms, con
   const double lmax = std::max(m.eigenvalues.cwiseAbs().maxCoeff(), 1e-300);
   const double tau = opt.zero_threshold * lmax;
 
-  // Reference vectors in mass-weighted coordinates: translations, slider axes, rattler dofs.
-  Eigen::VectorXd tx = Eigen::VectorXd::Zero(n), ty = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd on_rattler = Eigen::VectorXd::Zero(n);
-  for (int i = 0; i < p.N(); ++i) {
-    tx[p.dof_x(i)] = ty[p.dof_y(i)] = 1.0;
-    if (m.floppy.rattler[i]) {
-      on_rattler[p.dof_x(i)] = on_rattler[p.dof_y(i)] = 1.0;
-      if (p.dof_theta(i) >= 0) on_rattler[p.dof_theta(i)] = 1.0;
-    }
-  }
-  tx.normalize();
-  ty.normalize();
   m.kind.assign(n, ModeKind::normal);
   m.stiffness_fraction.resize(n);
-  std::vector<int> candidates;  // non-zero modes, to pick the quartic ones
+  // The null space is degenerate, so its eigenvectors are an arbitrary basis: replace it by a
+  // structured orthonormal basis - translations, rattler dofs, slider axes, then the rest - and
+  // label each vector by where it came from.
+  std::vector<int> null_modes, candidates;
+  for (int k = 0; k < n; ++k) (std::abs(m.eigenvalues[k]) <= tau ? null_modes : candidates).push_back(k);
+  if (!null_modes.empty()) {
+    Eigen::MatrixXd Z(n, null_modes.size());
+    for (size_t k = 0; k < null_modes.size(); ++k) Z.col(k) = m.eigenvectors.col(null_modes[k]);
+    std::vector<std::pair<Eigen::VectorXd, ModeKind>> seeds;
+    Eigen::VectorXd tx_nr = Eigen::VectorXd::Zero(n), ty_nr = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < p.N(); ++i) {
+      if (m.floppy.rattler[i]) continue;
+      tx_nr[p.dof_x(i)] = ty_nr[p.dof_y(i)] = 1.0;
+    }
+    seeds.emplace_back(tx_nr, ModeKind::translation);
+    seeds.emplace_back(ty_nr, ModeKind::translation);
+    for (int i = 0; i < p.N(); ++i) {
+      if (!m.floppy.rattler[i]) continue;
+      for (int d : {p.dof_x(i), p.dof_y(i), p.dof_theta(i)}) {
+        if (d < 0) continue;
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e[d] = 1.0;
+        seeds.emplace_back(e, ModeKind::rattler);
+      }
+    }
+    for (int i = 0; i < p.N(); ++i) {
+      if (!m.floppy.slider[i]) continue;
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+      e[p.dof_x(i)] = std::cos(p.theta(i));
+      e[p.dof_y(i)] = std::sin(p.theta(i));
+      seeds.emplace_back(e, ModeKind::slider);
+    }
+    for (size_t k = 0; k < null_modes.size(); ++k) seeds.emplace_back(Z.col(k), ModeKind::zero);
+    size_t filled = 0;
+    for (auto& [v0, kind] : seeds) {
+      if (filled == null_modes.size()) break;
+      // Mass-weighted seed, projected into the null space, orthogonalised against those taken.
+      Eigen::VectorXd v = kind == ModeKind::zero ? v0 : Eigen::VectorXd(v0.cwiseQuotient(w));
+      v = Z * (Z.transpose() * v);
+      for (size_t k = 0; k < filled; ++k) {
+        const Eigen::VectorXd u = m.eigenvectors.col(null_modes[k]);
+        v -= u * u.dot(v);
+      }
+      if (v.norm() < 1e-6) continue;
+      m.eigenvectors.col(null_modes[filled]) = v.normalized();
+      m.kind[null_modes[filled]] = kind;
+      ++filled;
+    }
+  }
   for (int k = 0; k < n; ++k) {
     const Eigen::VectorXd v = m.eigenvectors.col(k);
     const double vHv = v.dot(D * v);
     m.stiffness_fraction[k] = std::abs(vHv) > 0 ? v.dot(Ds * v) / vHv : 0.0;
-    const double wt = std::pow(v.dot(tx), 2) + std::pow(v.dot(ty), 2);
-    const double wr = v.cwiseProduct(on_rattler).squaredNorm();
-    double ws = 0;
-    for (int i = 0; i < p.N(); ++i) {
-      if (!m.floppy.slider[i]) continue;
-      const double th = p.theta(i);
-      ws += std::pow(v[p.dof_x(i)] * std::cos(th) + v[p.dof_y(i)] * std::sin(th), 2);
-    }
-    if (std::abs(m.eigenvalues[k]) <= tau) {
-      m.kind[k] = wt > 0.5 ? ModeKind::translation
-                 : wr > 0.5 ? ModeKind::rattler
-                 : ws > 0.5 ? ModeKind::slider
-                            : ModeKind::zero;
-    } else {
-      candidates.push_back(k);
-    }
   }
   // The N_q non-zero modes with the smallest stiffness share are the quartic modes.
   std::sort(candidates.begin(), candidates.end(),

@@ -42,7 +42,7 @@ struct ModeAnalysis {
 };
 
 struct ModeOptions {
-  double zero_threshold = 1e-10;  ///< |lambda| < zero_threshold * lambda_max is a zero mode
+  double zero_threshold = 1e-12;  ///< |lambda| < zero_threshold * lambda_max is a zero mode (see RattlerOptions)
 };
 
 /// `terms` are the active terms with Hessians of p.
@@ -50,6 +50,6 @@ ModeAnalysis analyse_modes(const Packing& p, const std::vector<Term>& terms, con
 
 /// Only the counting (N_q from the stiffness matrix), without the full mode decomposition.
 IsostaticCount isostatic_count(const Packing& p, const std::vector<Term>& terms,
-                               const FloppyParticles& floppy, double zero_threshold = 1e-10);
+                               const FloppyParticles& floppy, double zero_threshold = 1e-12);
 
 }  // namespace phigamma

@@ -98,24 +98,32 @@ FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>&
     Eigen::MatrixXd Z(n, zero.size());
     for (size_t k = 0; k < zero.size(); ++k) Z.col(k) = es.eigenvectors().col(zero[k]);
     // Per-particle tests: all dofs in the null space -> rattler; axial translation -> slider.
+    // Z is orthogonal to the lifted translations, so test the part of each vector orthogonal
+    // to them (a single particle's motion has weight 1/N' on the global translations).
+    auto in_null_space = [&](Eigen::VectorXd e) {
+      e -= T * (T.transpose() * e);
+      const double e2 = e.squaredNorm();
+      return !zero.empty() && e2 > 0 && (Z.transpose() * e).squaredNorm() > (1.0 - 1e-6) * e2;
+    };
     bool new_rattler = false;
     int a = 0;
     for (int i = 0; i < p.N(); ++i) {
       if (f.rattler[i]) continue;
       const int nd = p.dof_per_particle();
       bool all_free = !zero.empty();
-      for (int c = 0; c < nd; ++c) {
-        const double w = zero.empty() ? 0.0 : Z.row(a + c).squaredNorm();
-        if (w < 1.0 - 1e-6) all_free = false;
+      for (int c = 0; c < nd && all_free; ++c) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e[a + c] = 1.0;
+        all_free = in_null_space(e);
       }
       if (all_free) {
         f.rattler[i] = 1;
         new_rattler = true;
-      } else if (p.shape == Shape::circulo_line && !zero.empty()) {
+      } else if (p.shape == Shape::circulo_line) {
         Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
         e[a] = std::cos(p.theta(i));
         e[a + 1] = std::sin(p.theta(i));
-        if ((Z.transpose() * e).squaredNorm() > 1.0 - 1e-6) {
+        if (in_null_space(e)) {
           f.slider[i] = 1;
           ++f.n_sliders;
         }

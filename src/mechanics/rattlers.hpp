@@ -19,9 +19,10 @@ struct FloppyParticles {
 };
 
 struct RattlerOptions {
-  /// Eigenvalues below zero_threshold * lambda_max are zero modes (quartic modes, whose
-  /// eigenvalues are ~P, stay above it for P >~ 1e-8).
-  double zero_threshold = 1e-10;
+  /// Eigenvalues below zero_threshold * lambda_max are zero modes. Exact zero modes sit at
+  /// ~1e-16 lambda_max; quartic modes (eigenvalues ~P times a prefactor that can be small) must
+  /// stay above it down to P ~ 1e-7, hence 1e-12.
+  double zero_threshold = 1e-12;
   bool use_null_space = true;  ///< the Hessian null-space check (dense, O(n^3))
 };
 

@@ -12,7 +12,7 @@ namespace phigamma {
 
 struct StepOptions {
   /// Largest step in the field parameter (gamma, or ln lambda). MODEL.md: 1e-5 ... 1e-4.
-  double delta = 1e-5;
+  double delta = 1e-4;
   /// The step actually used is min(delta, margin_fraction * margin), where margin is the
   /// first-order distance to the next contact change (network_margin): at low pressure the
   /// overlaps, and so the margins, are ~P, far below 1e-5.

@@ -39,6 +39,17 @@ struct Step {
   bool ok = true;
 };
 
+/// The exact pseudo-inverse step (dense): drops every zero mode, for when the shifted LDLT step
+/// is spoiled by gradient weight on one (1/mu amplification of round-off).
+Step pseudo_inverse_step(const SecondOrderEvaluation& e, const NewtonOptions& opt) {
+  Step s;
+  const PseudoInverseSolve pi = pseudo_inverse_solve(Eigen::MatrixXd(e.hessian), -e.gradient, 1e-12);
+  s.dq = pi.x;
+  s.is_minimum = pi.min_eigenvalue > -opt.shift;
+  s.ok = s.dq.allFinite();
+  return s;
+}
+
 Step newton_step(const SecondOrderEvaluation& e, const NewtonOptions& opt) {
   Step s;
   const int n = static_cast<int>(e.gradient.size());
@@ -96,24 +107,32 @@ NewtonResult newton_minimize(const HessianObjective& f, Eigen::VectorXd& q, cons
       res.message = "iteration limit reached";
       return res;
     }
-    const Step s = newton_step(e, opt);
+    Step s = newton_step(e, opt);
     res.is_minimum = s.is_minimum;
     if (!s.ok) {
       res.message = "linear solve failed";
       return res;
     }
     // Backtracking on the gradient norm: the Newton step is exact for the piecewise-quadratic
-    // energy away from contact changes, so alpha = 1 is almost always accepted.
+    // energy away from contact changes, so alpha = 1 is almost always accepted. If no step is
+    // accepted, retry once with the exact pseudo-inverse step (small systems).
     const double g0 = e.gradient.norm();
     bool accepted = false;
-    for (double alpha = 1.0; alpha > 1e-4; alpha *= 0.5) {
-      const Eigen::VectorXd trial = q + alpha * s.dq;
-      SecondOrderEvaluation et = f(trial);
-      if (et.gradient.norm() < g0) {
-        q = trial;
-        e = std::move(et);
-        accepted = true;
-        break;
+    for (int pass = 0; pass < 2 && !accepted; ++pass) {
+      if (pass == 1) {
+        if (static_cast<int>(q.size()) > 3 * opt.dense_limit) break;
+        s = pseudo_inverse_step(e, opt);
+        if (!s.ok) break;
+      }
+      for (double alpha = 1.0; alpha > 1e-4; alpha *= 0.5) {
+        const Eigen::VectorXd trial = q + alpha * s.dq;
+        SecondOrderEvaluation et = f(trial);
+        if (et.gradient.norm() < g0) {
+          q = trial;
+          e = std::move(et);
+          accepted = true;
+          break;
+        }
       }
     }
     res.energy = e.energy;

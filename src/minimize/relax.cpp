@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "minimize/packing_objective.hpp"
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
@@ -21,6 +23,75 @@ double mean_contact_force(const Packing& p, NeighbourList& nl) {
 
 }  // namespace
 
+/// Near a saddle of a barely stable packing the negative curvature is ~P, so FIRE leaves it only
+/// exponentially slowly; step along the most negative Hessian eigenvector instead (the sign and
+/// length that lower the energy most). Returns false if no such step lowers the energy.
+bool escape_saddle(Packing& p, NeighbourList& nl, const GradientObjective& f) {
+  const auto terms = active_terms(p, nl.pairs(p), true);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(hessian_dense(terms, p.n_dof()));
+  if (es.eigenvalues()[0] >= 0) return false;
+  const Eigen::VectorXd v = es.eigenvectors().col(0);
+  Eigen::VectorXd g;
+  const double U0 = f(p.q, g);
+  double best = U0;
+  Eigen::VectorXd best_q = p.q;
+  for (double a : {1e-4, 1e-3, 1e-2, 1e-1}) {
+    for (double sgn : {1.0, -1.0}) {
+      const Eigen::VectorXd q = p.q + sgn * a * v;
+      const double U = f(q, g);
+      if (U < best) {
+        best = U;
+        best_q = q;
+      }
+    }
+  }
+  if (!(best < U0)) return false;
+  p.q = best_q;
+  return true;
+}
+
+/// Along a very flat, slightly tilted valley (a near-zero mode such as a rod sliding on a flank)
+/// FIRE needs ~sqrt(distance / force) time to slide; one expanding line search along the force
+/// covers that distance at once. Returns whether the energy went down.
+bool slide_along_force(Eigen::VectorXd& q, const GradientObjective& f) {
+  Eigen::VectorXd g;
+  const double U0 = f(q, g);
+  const double gn = g.norm();
+  if (!(gn > 0)) return false;
+  const Eigen::VectorXd dir = -g / gn;
+  double best = U0, best_a = 0;
+  for (double a = 1e-7; a < 1.0; a *= 2) {
+    Eigen::VectorXd gt;
+    const double U = f(q + a * dir, gt);
+    if (U < best) {
+      best = U;
+      best_a = a;
+    } else if (best_a > 0) {
+      break;
+    }
+  }
+  if (best_a == 0) return false;
+  q += best_a * dir;
+  return true;
+}
+
+/// FIRE in chunks, with a slide along the force between chunks that did not converge.
+FireResult fire_with_slides(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_m,
+                            const FireOptions& fo) {
+  FireResult total;
+  FireOptions chunk = fo;
+  chunk.max_iterations = std::min<long>(fo.max_iterations, 20000);
+  while (true) {
+    const FireResult fr = fire_minimize(f, q, inv_m, chunk);
+    total.iterations += fr.iterations;
+    total.energy = fr.energy;
+    total.max_force = fr.max_force;
+    total.converged = fr.converged;
+    if (fr.converged || total.iterations >= fo.max_iterations || !std::isfinite(fr.energy)) return total;
+    slide_along_force(q, f);
+  }
+}
+
 RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   RelaxResult res;
   NeighbourList nl;
@@ -31,12 +102,12 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   FireOptions fo = opt.fire;
   fo.energy_tol = e_unjammed;
   double handover = opt.handover;
-  for (int attempt = 0; attempt < 3; ++attempt) {
+  for (int attempt = 0; attempt < 6; ++attempt) {
     if (opt.use_newton) {
       // Hand over relative to the contact forces of the current state.
       fo.force_tol = std::max(opt.fire.force_tol, handover * mean_contact_force(p, nl));
     }
-    const FireResult fr = fire_minimize(gobj, p.q, inv_m, fo);
+    const FireResult fr = fire_with_slides(gobj, p.q, inv_m, fo);
     res.fire_iterations += fr.iterations;
     res.energy = fr.energy;
     res.max_force = fr.max_force;
@@ -62,8 +133,18 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
       return res;
     }
     res.message = "Newton: " + (nr.is_minimum ? nr.message : std::string("ended off a minimum"));
-    handover *= 1e-3;
+    if (nr.is_minimum || !escape_saddle(p, nl, gobj)) handover *= 1e-3;
   }
+  // Last resort: FIRE alone to the final tolerance (a state off a minimum, e.g. near a saddle of
+  // a barely stable packing, is left by the dynamics, never by Newton).
+  fo.force_tol = opt.fire.force_tol;
+  const FireResult fr = fire_with_slides(gobj, p.q, inv_m, fo);
+  res.fire_iterations += fr.iterations;
+  res.energy = fr.energy;
+  res.max_force = fr.max_force;
+  res.jammed = fr.energy >= e_unjammed;
+  res.converged = fr.converged;
+  if (fr.converged) res.message.clear();
   return res;
 }
 

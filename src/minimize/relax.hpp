@@ -14,8 +14,10 @@ struct RelaxOptions {
   NewtonOptions newton;
   bool use_newton = true;
   /// FIRE hands over to Newton once max |force| < handover * (mean contact force |V'|): by then
-  /// the contact network is settled and Newton converges quadratically. Retried tighter (x 1e-3,
-  /// twice) if Newton fails or ends off a minimum.
+  /// the contact network is settled and Newton converges quadratically. If Newton ends off a
+  /// minimum (a saddle whose negative curvature, ~P, FIRE would leave only very slowly), the
+  /// state is stepped along the most negative Hessian eigenvector and FIRE resumes; if Newton
+  /// stagnates, FIRE resumes with a 1e-3 tighter hand-over. Six attempts, then FIRE alone.
   double handover = 1e-4;
   /// Unjammed: stop when U/N < unjammed_energy_per_particle [epsilon] (MODEL.md / issue 2: at
   /// U/N < 1e-20 the overlaps are ~1e-10 and P ~ 1e-10, far below any target pressure).

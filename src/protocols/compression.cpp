@@ -2,6 +2,7 @@
 #include "protocols/compression.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "model/affine.hpp"
@@ -45,8 +46,10 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
   double max_force_cur = res.max_force;
   while (std::abs(P_cur - P_t) >= opt.pressure_tol * P_t) {
     if (res.steps >= opt.max_steps || step < 1e-15) {
-      res.message = "compression did not reach the target pressure (step " + std::to_string(step) +
-                    ", P = " + std::to_string(P_cur) + ")";
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "compression did not reach the target pressure (step %.3g, P = %.6g)",
+                    step, P_cur);
+      res.message = buf;
       res.packing = cur;
       res.pressure = P_cur;
       return res;

@@ -1,0 +1,10 @@
+# Google Benchmark programs (not registered with ctest). Run: build/tests/bench/bench_core
+find_package(benchmark REQUIRED)
+add_executable(bench_core bench_core.cpp)
+target_link_libraries(bench_core PRIVATE phigamma::core benchmark::benchmark)
+target_include_directories(bench_core PRIVATE ${PHIGAMMA_TESTS_DIR})
+
+# Issue 3, item 5 (informative): <G> at P = 1e-7 against N, with the fitted exponent. Slow.
+add_executable(bench_g_scaling g_scaling.cpp)
+target_link_libraries(bench_g_scaling PRIVATE phigamma::core)
+target_include_directories(bench_g_scaling PRIVATE ${PHIGAMMA_TESTS_DIR})

@@ -1,0 +1,4 @@
+# Tests of src/minimize.
+phigamma_test(test_minimize_fire test_fire.cpp)
+phigamma_test(test_minimize_newton test_newton.cpp)
+phigamma_test(test_minimize_relax test_relax.cpp)

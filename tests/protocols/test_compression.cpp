@@ -1,0 +1,137 @@
+// Tests of src/protocols/compression.cpp: compression to a target pressure (issue 2, acceptance 5 for
+// N = 6, 16 and N = 64 disks; the N = 64 circulo-lines are in test_compression_slow.cpp), isostaticity
+// of N = 16 disk packings (acceptance 6), decompression, the pressure ladder and bad input.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "model/affine.hpp"
+#include "protocols/compression_checks.hpp"
+
+namespace phigamma {
+namespace {
+
+struct Case {
+  int N;
+  double R;
+  double P;
+};
+
+class CompressionCase : public ::testing::TestWithParam<Case> {};
+
+TEST_P(CompressionCase, ReachesTheTargetAtRoundOffForceBalance) {
+  const Case c = GetParam();
+  test::expect_valid_compression(c.N, c.R, c.P, 1);
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (int N : {6, 16})
+    for (double R : {1.0, 2.0})
+      for (double P : {1e-7, 1e-3}) out.push_back({N, R, P});
+  out.push_back({64, 1.0, 1e-7});
+  out.push_back({64, 1.0, 1e-3});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Acceptance5, CompressionCase, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return test::case_label(info.param.N, info.param.R, info.param.P);
+                         });
+
+TEST(Compression, DiskPackingsAtLowPressureAreIsostaticN16) { test::expect_disks_isostatic(16, 20); }
+
+// Regression test. With src/minimize/relax.cpp of commit 359ff36 this run failed: one compression
+// trial (Delta phi / phi = 1.56e-5 after halvings, at P = 1.002e-3) made relax() fail because Newton
+// stagnated at max|g| = 1.58e-14, just above its force_tol 1e-14, on all three hand-over attempts,
+// and compress_to_pressure gave up. (Pseudo-inverse Newton steps from the same FIRE state reach
+// 1.3e-15; the Newton defect is Newton.ConvergesWhenTheHessianHasZeroModesBeyondTheGlobalTranslations.)
+// It passes with the FIRE fall-back at the end of relax() in the working tree.
+TEST(Compression, ConvergesForN16R15Seed2AtHighPressure) {
+  const CompressionResult& c = test::jammed(16, 1.5, 1e-3, 2);
+  EXPECT_TRUE(c.converged) << c.message;
+  if (c.converged) test::expect_valid_compression(16, 1.5, 1e-3, 2);
+}
+
+TEST(Compression, DecompressesFromAboveTheTarget) {
+  for (double R : {1.0, 2.0}) {
+    SCOPED_TRACE("R = " + std::to_string(R));
+    const CompressionResult& hi = test::jammed(16, R, 1e-3, 2);
+    ASSERT_TRUE(hi.converged) << hi.message;
+    const CompressionResult lo = compress_to_pressure(hi.packing, 1e-5);
+    ASSERT_TRUE(lo.converged) << lo.message;
+    EXPECT_LT(std::abs(pressure_of(lo.packing) - 1e-5) / 1e-5, 1e-5);
+    EXPECT_LT(packing_fraction(lo.packing), packing_fraction(hi.packing));
+    EXPECT_LT(test::max_residual(lo.packing), 1e-13);
+    EXPECT_GT(lo.steps, 0);
+  }
+}
+
+TEST(Compression, AlreadyAtTheTargetTakesNoStep) {
+  const CompressionResult& a = test::jammed(16, 2.0, 1e-3, 2);
+  ASSERT_TRUE(a.converged) << a.message;
+  const CompressionResult b = compress_to_pressure(a.packing, 1e-3);
+  ASSERT_TRUE(b.converged) << b.message;
+  EXPECT_EQ(b.steps, 0);
+  EXPECT_NEAR(packing_fraction(b.packing), packing_fraction(a.packing), 1e-12);
+}
+
+TEST(PressureLadder, EveryRungIsWithinToleranceAndPhiIncreases) {
+  for (double R : {1.0, 1.5}) {
+    SCOPED_TRACE("R = " + std::to_string(R));
+    const std::vector<double> targets = log_spaced(1e-6, 1e-2, 5);
+    const auto ladder = pressure_ladder(random_initial_condition(16, R, 4), targets);
+    ASSERT_EQ(ladder.size(), targets.size());
+    double phi_prev = 0;
+    for (size_t k = 0; k < ladder.size(); ++k) {
+      const CompressionResult& r = ladder[k];
+      SCOPED_TRACE("rung " + std::to_string(k));
+      ASSERT_TRUE(r.converged) << r.message;
+      EXPECT_EQ(r.target, targets[k]);
+      EXPECT_LT(std::abs(pressure_of(r.packing) - targets[k]) / targets[k], 1e-5);
+      EXPECT_LT(test::max_residual(r.packing), 1e-13);
+      EXPECT_EQ(crossed_segment_pairs(r.packing), 0);
+      const double phi = packing_fraction(r.packing);
+      EXPECT_GT(phi, phi_prev);
+      phi_prev = phi;
+    }
+  }
+}
+
+TEST(PressureLadder, LogSpacedTargets) {
+  const auto t = log_spaced(1e-7, 1e-2, 6);
+  ASSERT_EQ(t.size(), 6u);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(t[k], std::pow(10.0, -7 + k), 1e-12 * t[k]);
+  EXPECT_EQ(log_spaced(3e-5, 1e-2, 1), std::vector<double>{3e-5});
+  EXPECT_THROW(log_spaced(1e-3, 1e-4, 3), std::invalid_argument);
+  EXPECT_THROW(log_spaced(0.0, 1e-4, 3), std::invalid_argument);
+  EXPECT_THROW(log_spaced(1e-5, 1e-4, 0), std::invalid_argument);
+}
+
+TEST(Compression, NonPositiveTargetThrows) {
+  const Packing p = random_initial_condition(6, 1.0, 1);
+  EXPECT_THROW(compress_to_pressure(p, 0.0), std::invalid_argument);
+  EXPECT_THROW(compress_to_pressure(p, -1e-4), std::invalid_argument);
+  EXPECT_THROW(compress_to_pressure(p, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  EXPECT_THROW(compress_to_pressure(p, std::numeric_limits<double>::infinity()), std::invalid_argument);
+}
+
+TEST(Compression, RefusesAPackingWithCrossedCores) {
+  // Two rods crossed perpendicularly at a common centre are a local minimum of the endpoint-sum
+  // model (MODEL.md section 5) that compression cannot undo; the result must not be "converged".
+  Packing p = random_initial_condition(6, 2.0, 3);
+  p.set_centre(1, p.centre(0));
+  p.set_theta(0, 0.3);
+  p.set_theta(1, 0.3 + std::numbers::pi / 2);
+  ASSERT_TRUE(has_crossed_segments(p));
+  const CompressionResult r = compress_to_pressure(p, 1e-4);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.message.empty());
+  std::printf("[ measured ] crossed start: converged %d, crossed pairs %d, message '%s'\n", r.converged,
+              crossed_segment_pairs(r.packing), r.message.c_str());
+}
+
+}  // namespace
+}  // namespace phigamma
