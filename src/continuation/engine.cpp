@@ -1,0 +1,786 @@
+// Predictor-corrector continuation with event location on the frozen network of each family.
+#include "continuation/engine.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include "continuation/frozen_network.hpp"
+#include "continuation/stress_dilatancy.hpp"
+#include "continuation/test_functions.hpp"
+#include "mechanics/linear_response.hpp"
+#include "minimize/fire.hpp"
+#include "minimize/packing_objective.hpp"
+#include "minimize/relax_at_pressure.hpp"
+#include "model/crossings.hpp"
+#include "model/energy.hpp"
+#include "model/neighbour_list.hpp"
+#include "protocols/compression.hpp"
+
+namespace phigamma {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A corrected state of the current family with everything the step logic needs.
+struct Point {
+  Packing p;
+  double tau = 0;
+  FrozenEvaluation e;
+  Tangent t;
+  std::vector<TestFunction> tests;
+};
+
+using TestKey = std::pair<int, TermKey>;
+TestKey key_of(const TestFunction& f) {
+  return {static_cast<int>(f.kind), f.kind == EventKind::instability ? TermKey{} : f.key};
+}
+
+/// Tolerance below which a test function counts as crossed (round-off of distances ~1e-15).
+double crossing_eps(const TestFunction& f) { return f.kind == EventKind::instability ? 1e-12 : 1e-14; }
+
+class Engine {
+ public:
+  Engine(const EngineOptions& opt) : m_opt(opt) {}
+
+  PathResult run(const Packing& start);
+
+ private:
+  // --- states of the current family
+  std::optional<Packing> solve_at(const Point& base, double tau);
+  Point make_point(Packing p);
+  void set_family(const FrozenNetwork& fam) { m_fam.emplace(fam); }
+  // --- records
+  Sample sample(const Point& pt, const FrozenNetwork& fam);
+  void begin_family(const Point& pt, int start_event);
+  void end_family(const Point& pt, int end_event);
+  double linear_G(const Packing& p, const FrozenNetwork& fam);
+  // --- events
+  double locate(const Point& base, const TestFunction& f, double tau_hi);
+  bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
+  bool relax_rattlers(Point& pt);
+  bool relax_after_jump(Packing& past);
+  bool cage_rattler(Point& cur, const Point& caged);
+  double dir() const { return m_dir; }
+  double step_limit(const Point& pt) const;
+  static double instability_value(const Point& pt) {
+    for (const TestFunction& f : pt.tests) {
+      if (f.kind == EventKind::instability) return f.value;
+    }
+    return kNaN;
+  }
+
+  EngineOptions m_opt;
+  std::optional<FrozenNetwork> m_fam;
+  PathResult m_res;
+  double m_dir = 1.0;
+  std::vector<std::pair<double, Packing>> m_family_states;  // accepted states of the current family
+  double m_prev_lambda = std::numeric_limits<double>::quiet_NaN();  // lambda_min one step back
+  double m_prev_tau = 0;
+};
+
+std::optional<Packing> Engine::solve_at(const Point& base, double tau) {
+  Packing p = base.p;
+  FrozenNetwork::predict(p, m_opt.kind, base.t, tau - base.tau);
+  if (m_opt.kind == PathKind::gamma) {
+    scale_to_phi(p, tau);
+  } else {
+    p.box.gamma = tau;
+  }
+  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
+  m_res.corrector_iterations += c.iterations;
+  if (!c.converged && std::getenv("PHIGAMMA_DEBUG_CORRECTOR")) {
+    std::fprintf(stderr, "corrector failed: dtau=%.3e it=%d res=%.3e perr=%.3e\n", tau - base.tau, c.iterations,
+                 c.residual, c.pressure_error);
+  }
+  if (!c.converged) return std::nullopt;
+  return p;
+}
+
+Point Engine::make_point(Packing p) {
+  Point pt;
+  pt.tau = path_parameter(p, m_opt.kind);
+  pt.e = m_fam->evaluate(p);
+  pt.t = m_fam->tangent(p, m_opt.kind, pt.e);
+  pt.tests = test_functions(p, *m_fam, m_opt.kind, pt.e, pt.t);
+  pt.p = std::move(p);
+  return pt;
+}
+
+double Engine::linear_G(const Packing& p, const FrozenNetwork& fam) {
+  const FrozenEvaluation e = fam.evaluate(p);
+  return linear_response(p, e.terms, fam.floppy()).G();
+}
+
+Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
+  Sample s;
+  const FrozenEvaluation e = fam.evaluate(pt.p);
+  s.gamma = pt.p.box.gamma;
+  s.phi = packing_fraction(pt.p);
+  s.P = e.P;
+  s.U = e.U;
+  s.Sigma = e.Sigma;
+  s.contacts = count_contacts(fam.network(), pt.p.shape).constraints;
+  s.rattlers = fam.floppy().n_rattlers;
+  s.G = s.G_affine = s.G_nonaffine = s.G1 = s.G2 = s.G3 = kNaN;
+  s.dphi_dgamma_P = s.curvature = kNaN;
+  s.min_eigenvalue = fam.stability(pt.p, m_opt.kind, e);
+  if (m_opt.detail == SampleDetail::basic) return s;
+  const LinearResponse lr = linear_response(pt.p, e.terms, fam.floppy());
+  s.G = lr.G();
+  s.G_affine = lr.G_affine();
+  s.G_nonaffine = lr.G_nonaffine();
+  s.dphi_dgamma_P = lr.dphi_dgamma_P();
+  if (m_opt.detail != SampleDetail::decomposition) return s;
+  const DilatancyTerms d = stress_dilatancy_terms(pt.p, fam);
+  if (d.valid) {
+    s.G1 = d.G1;
+    s.G2 = d.G2;
+    s.G3 = d.G3;
+    s.curvature = d.d2phi_dgamma2_P;
+  }
+  return s;
+}
+
+void Engine::begin_family(const Point& pt, int start_event) {
+  FamilyRecord f;
+  f.id = static_cast<int>(m_res.families.size());
+  f.path = m_opt.kind;
+  f.network = canonical_network(m_fam->network(), pt.p);
+  f.signature = signature(f.network);
+  f.start_event = start_event;
+  if (start_event >= 0) m_res.events[start_event].family_after = f.id;
+  f.tau_start = f.tau_end = pt.tau;
+  f.first_state = pt.p;
+  if (m_opt.sample_family_ends) f.samples.push_back(sample(pt, *m_fam));
+  m_res.families.push_back(std::move(f));
+  m_family_states.clear();
+  m_family_states.emplace_back(pt.tau, pt.p);
+  m_prev_lambda = kNaN;
+}
+
+void Engine::end_family(const Point& pt, int end_event) {
+  FamilyRecord& f = m_res.families.back();
+  f.end_event = end_event;
+  f.tau_end = pt.tau;
+  if (m_opt.sample_family_ends && (f.samples.empty() || f.samples.back().gamma != pt.p.box.gamma ||
+                                   f.samples.back().phi != packing_fraction(pt.p))) {
+    f.samples.push_back(sample(pt, *m_fam));
+  }
+  m_family_states.emplace_back(pt.tau, pt.p);
+  // Ranges over the samples and the end states.
+  f.gamma_min = f.phi_min = f.P_min = std::numeric_limits<double>::infinity();
+  f.gamma_max = f.phi_max = f.P_max = -std::numeric_limits<double>::infinity();
+  auto extend = [&](double g, double phi, double P) {
+    f.gamma_min = std::min(f.gamma_min, g);
+    f.gamma_max = std::max(f.gamma_max, g);
+    f.phi_min = std::min(f.phi_min, phi);
+    f.phi_max = std::max(f.phi_max, phi);
+    f.P_min = std::min(f.P_min, P);
+    f.P_max = std::max(f.P_max, P);
+  };
+  for (const Sample& s : f.samples) extend(s.gamma, s.phi, s.P);
+  for (const auto& [tau, p] : m_family_states) extend(p.box.gamma, packing_fraction(p), m_fam->evaluate(p).P);
+  // Curvature of phi_P(gamma) near the middle of the family.
+  f.curvature = kNaN;
+  if (m_opt.family_curvature) {
+    const double mid = 0.5 * (f.tau_start + f.tau_end);
+    const auto it = std::min_element(m_family_states.begin(), m_family_states.end(), [&](const auto& a, const auto& b) {
+      return std::abs(a.first - mid) < std::abs(b.first - mid);
+    });
+    const DilatancyTerms d = stress_dilatancy_terms(it->second, *m_fam);
+    if (d.valid) f.curvature = d.d2phi_dgamma2_P;
+  }
+  f.klass = !std::isfinite(f.curvature) ? "undetermined" : f.curvature > 0 ? "upward" : "downward";
+  m_family_states.clear();
+}
+
+struct RootContext {
+  Engine* engine;
+  std::function<double(double)> f;
+};
+
+double gsl_trampoline(double x, void* params) { return static_cast<RootContext*>(params)->f(x); }
+
+double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
+  const TestKey key = key_of(f);
+  const double eps = crossing_eps(f);
+  auto value = [&](double tau) {
+    const std::optional<Packing> p = solve_at(base, tau);
+    if (!p) return -1.0;  // no converged state of the family: beyond its end
+    const Point pt = make_point(*p);
+    for (const TestFunction& g : pt.tests) {
+      if (key_of(g) == key) return g.value + eps;
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  double lo = std::min(base.tau, tau_hi), hi = std::max(base.tau, tau_hi);
+  RootContext ctx{this, value};
+  gsl_function F{&gsl_trampoline, &ctx};
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  double root = tau_hi;
+  if (gsl_root_fsolver_set(s, &F, lo, hi) == GSL_SUCCESS) {
+    for (int it = 0; it < 200; ++it) {
+      if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
+      root = gsl_root_fsolver_root(s);
+      lo = gsl_root_fsolver_x_lower(s);
+      hi = gsl_root_fsolver_x_upper(s);
+      if (gsl_root_test_interval(lo, hi, m_opt.locate_tol, 0) == GSL_SUCCESS) break;
+    }
+    // Return the valid side of the bracket: the family still holds there.
+    root = m_dir > 0 ? lo : hi;
+  }
+  gsl_root_fsolver_free(s);
+  gsl_set_error_handler(old);
+  return root;
+}
+
+double Engine::step_limit(const Point& pt) const {
+  // Step so that the nearest approaching test function is overshot by about half its distance:
+  // then the bracket is short and the root finder has little to do.
+  double h = m_opt.max_step;
+  for (const TestFunction& f : pt.tests) {
+    if (!f.has_rate || !(f.rate < 0) || f.value <= 0) continue;
+    h = std::min(h, 1.5 * f.value / (-f.rate));
+  }
+  return std::max(h, 10 * m_opt.min_step);
+}
+
+/// Does a cubic Hermite interpolant through (g0, r0) and (g1, r1) on [0, h] dip below zero?
+bool hermite_dips(double g0, double r0, double g1, double r1, double h) {
+  if (g0 <= 0 || g1 <= 0) return false;
+  for (int k = 1; k < 16; ++k) {
+    const double s = k / 16.0;
+    const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
+    const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
+    if (h00 * g0 + h10 * h * r0 + h01 * g1 + h11 * h * r1 < 0) return true;
+  }
+  return false;
+}
+
+bool Engine::relax_rattlers(Point& pt) {
+  // Rattlers are frozen in the family problem; push them out of any overlap with all other
+  // particles held fixed (they carry no load, so the backbone is unaffected).
+  const auto& rattler = m_fam->floppy().rattler;
+  if (std::none_of(rattler.begin(), rattler.end(), [](char r) { return r != 0; })) return true;
+  const auto terms = active_terms(pt.p, find_pair_images(pt.p, 0.0, PairSearch::automatic), false);
+  bool touched = false;
+  for (const Term& t : terms) touched |= rattler[t.key.A] || rattler[t.key.B];
+  if (!touched) return true;
+  NeighbourList nl;
+  Eigen::VectorXd inv_m = inverse_masses(pt.p);
+  for (int i = 0; i < pt.p.N(); ++i) {
+    if (rattler[i]) continue;
+    inv_m[pt.p.dof_x(i)] = inv_m[pt.p.dof_y(i)] = 0;
+    if (pt.p.dof_theta(i) >= 0) inv_m[pt.p.dof_theta(i)] = 0;
+  }
+  // Only the rattlers move, so the energy that is left is the energy of the caged rattlers.
+  const double U_backbone = m_fam->evaluate(pt.p).U;
+  FireOptions fo;
+  fo.force_tol = 1e-14;
+  fo.max_iterations = 200000;
+  Eigen::VectorXd q = pt.p.q;
+  auto f = gradient_objective(pt.p, nl);
+  auto masked = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    const double u = f(x, g);
+    g = g.cwiseProduct(inv_m.cwiseSign());  // forces on frozen particles do not count
+    return u;
+  };
+  fo.energy_tol = U_backbone + 1e-28 * pt.p.N();
+  fire_minimize(masked, q, inv_m, fo);
+  pt.p.q = q;
+  Eigen::VectorXd g;
+  const double U = f(pt.p.q, g);
+  return U - U_backbone < 1e-26 * pt.p.N() + 1e-14 * U_backbone;
+}
+
+bool Engine::cage_rattler(Point& cur, const Point& caged) {
+  double lo = cur.tau, hi = caged.tau;
+  Point at_lo = cur;
+  while (std::abs(hi - lo) > m_opt.locate_tol) {
+    const double mid = 0.5 * (lo + hi);
+    std::optional<Packing> p = solve_at(cur, mid);
+    if (!p) break;
+    // Start the rattlers from where they were at lo.
+    const auto& rattler = m_fam->floppy().rattler;
+    for (int i = 0; i < p->N(); ++i) {
+      if (!rattler[i]) continue;
+      p->set_centre(i, at_lo.p.centre(i) + (p->centre(i) - at_lo.p.centre(i)));
+      p->set_theta(i, at_lo.p.theta(i));
+    }
+    Point pm = make_point(*p);
+    if (relax_rattlers(pm)) {
+      lo = mid;
+      at_lo = std::move(pm);
+    } else {
+      hi = mid;
+    }
+  }
+  // At lo the rattler still fits, touching its cage: the true contacts there define the network.
+  EventRecord rec;
+  rec.kind = EventKind::contact_close;
+  rec.tau = at_lo.tau;
+  rec.before = at_lo.p;
+  rec.gamma = at_lo.p.box.gamma;
+  rec.phi = packing_fraction(at_lo.p);
+  rec.P = at_lo.e.P;
+  rec.family_before = m_res.families.back().id;
+  const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma, G0 = linear_G(at_lo.p, *m_fam);
+  const Network old_network = canonical_network(m_fam->network(), at_lo.p);
+  end_family(at_lo, static_cast<int>(m_res.events.size()));
+  // Contacts of the rattler within round-off of touching count as closed.
+  Packing touching = at_lo.p;
+  FrozenNetwork fam2 = FrozenNetwork::of_state(touching);
+  {
+    const auto all = candidate_terms(touching, find_pair_images(touching, 0.0, PairSearch::automatic), true);
+    std::vector<Term> near;
+    for (const Term& t : all) {
+      if (t.g.r < t.sigma * (1 + 1e-9)) near.push_back(t);
+    }
+    FloppyParticles floppy = find_floppy_particles(touching, near);
+    Network backbone = network_of(backbone_terms(near, floppy));
+    fam2 = FrozenNetwork(touching, std::move(backbone), std::move(floppy));
+  }
+  Point np;
+  const bool stable = fam2.stability(touching, m_opt.kind, fam2.evaluate(touching)) > 1e-12;
+  set_family(fam2);
+  if (stable && m_fam->correct(touching, m_opt.kind, m_opt.P_target).converged) {
+    np = make_point(touching);
+    rec.point = true;
+  } else {
+    Packing after = caged.p;
+    relax(after, m_opt.relax);
+    if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target).packing;
+    set_family(FrozenNetwork::of_state(after));
+    if (!m_fam->correct(after, m_opt.kind, m_opt.P_target).converged) {
+      m_res.message = "corrector failed after a rattler was caged";
+      return false;
+    }
+    np = make_point(after);
+    rec.point = false;
+  }
+  rec.after = np.p;
+  rec.gamma_after = np.p.box.gamma;
+  rec.phi_after = packing_fraction(np.p);
+  rec.P_after = np.e.P;
+  rec.dU = np.e.U - U0;
+  rec.dSigma = np.e.Sigma - S0;
+  rec.dG = linear_G(np.p, *m_fam) - G0;
+  rec.dphi = rec.phi_after - rec.phi;
+  const NetworkDiff dd = diff(old_network, canonical_network(m_fam->network(), np.p));
+  rec.added = dd.added;
+  rec.removed = dd.removed;
+  rec.retyped = dd.retyped;
+  m_res.events.push_back(std::move(rec));
+  cur = std::move(np);
+  begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
+  return true;
+}
+
+bool Engine::relax_after_jump(Packing& past) {
+  // Pressure paths: FIRE on the enthalpy (box free) relaxes and restores P_t in one go; if that
+  // ends on a state whose family the corrector cannot hold, fall back to the paper's way: relax at
+  // fixed box, then the compression protocol. Other paths relax at their fixed box.
+  const Packing start = past;
+  for (int method = 0; method < 2; ++method) {
+    past = start;
+    RelaxResult rr;
+    if (m_opt.kind == PathKind::pressure && method == 0) {
+      rr = relax_at_pressure(past, m_opt.P_target, m_opt.relax);
+    } else {
+      rr = relax(past, m_opt.relax);
+      if (rr.converged && m_opt.kind == PathKind::pressure) {
+        const CompressionResult cr = compress_to_pressure(past, m_opt.P_target);
+        rr.converged = cr.converged;
+        rr.jammed = cr.converged;
+        rr.message = cr.message;
+        past = cr.packing;
+      }
+    }
+    m_res.message = rr.message;
+    // FIRE at fixed pressure may not reach its tolerance when the new state has collective zero
+    // modes (a mechanism it keeps sliding along); the Newton corrector below is the judge.
+    const bool usable = rr.converged || (method == 0 && std::isfinite(rr.max_force) && rr.max_force < 1e-9);
+    if (!usable) continue;
+    if (!rr.jammed) {
+      m_res.message = "the packing unjammed in a jump change";
+      return false;
+    }
+    if (has_crossed_segments(past)) {
+      m_res.message = "relaxation after a jump change produced crossed segments";
+      continue;
+    }
+    set_family(FrozenNetwork::of_state(past));
+    Packing corrected = past;
+    const CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
+    const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
+    if (std::getenv("PHIGAMMA_DEBUG_EVENTS")) {
+      std::fprintf(stderr, "relax_after_jump method %d: corrector conv=%d res=%.2e perr=%.2e stab=%.3e rattlers=%d sliders=%d extra=%d\n",
+                   method, c.converged, c.residual, c.pressure_error, stab, m_fam->floppy().n_rattlers,
+                   m_fam->floppy().n_sliders, m_fam->floppy().extra_zero_modes);
+    }
+    if (c.converged && stab > 0) {
+      past = corrected;
+      m_res.message.clear();
+      return true;
+    }
+    m_res.message = "no stable family after a jump change";
+    if (m_opt.kind != PathKind::pressure) break;
+  }
+  if (const char* dump = std::getenv("PHIGAMMA_DUMP_FAILED")) {
+    FILE* fp = std::fopen(dump, "w");
+    std::fprintf(fp, "%d %.17g %.17g %.17g\n", start.N(), start.aspect_ratio, start.box.L, start.box.gamma);
+    for (int k = 0; k < start.n_dof(); ++k) std::fprintf(fp, "%.17g\n", start.q[k]);
+    std::fclose(fp);
+  }
+  return false;
+}
+
+bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next) {
+  EventRecord rec;
+  rec.kind = set.front().kind;
+  rec.tau = ev.tau;
+  rec.before = ev.p;
+  rec.gamma = ev.p.box.gamma;
+  rec.phi = packing_fraction(ev.p);
+  rec.P = ev.e.P;
+  rec.family_before = m_res.families.back().id;
+  const double U0 = ev.e.U, S0 = ev.e.Sigma, G0 = linear_G(ev.p, *m_fam);
+  const Network old_network = canonical_network(m_fam->network(), ev.p);
+  bool instability = false;
+  for (const TestFunction& f : set) instability |= f.kind == EventKind::instability;
+
+  bool point = false;
+  std::optional<FrozenNetwork> fam2;
+  if (!instability) {
+    // The new network: remove opened terms, add closed ones, flip retyped ones.
+    std::map<TermKey, TermState> terms;
+    for (const TermState& s : m_fam->network().terms) terms[s.key] = s;
+    for (const TestFunction& f : set) {
+      const Term t = evaluate_term(ev.p, f.key, Projection::automatic, 0, false);
+      if (f.kind == EventKind::contact_open) {
+        terms.erase(f.key);
+      } else if (f.kind == EventKind::contact_close) {
+        terms[f.key] = t.state();
+      } else {
+        TermState& s = terms[f.key];
+        if (s.interior) {
+          s.interior = false;
+          s.end = t.g.s_star >= 0 ? 1 : -1;
+        } else {
+          s.interior = true;
+          s.end = 0;
+        }
+      }
+    }
+    Network net;
+    for (const auto& [k, s] : terms) net.terms.push_back(s);
+    const auto frozen = frozen_terms(ev.p, net.terms, true);
+    FloppyParticles floppy = find_floppy_particles(ev.p, frozen);
+    Network backbone = network_of(backbone_terms(frozen, floppy));
+    // network_of() re-derives projection states from the geometry; keep the intended ones.
+    std::map<TermKey, TermState> intended = terms;
+    for (TermState& s : backbone.terms) s = intended[s.key];
+    fam2.emplace(ev.p, std::move(backbone), std::move(floppy));
+    const FrozenEvaluation e2 = fam2->evaluate(ev.p);
+    const double stab = fam2->stability(ev.p, m_opt.kind, e2);
+    const Tangent t2 = fam2->tangent(ev.p, m_opt.kind, e2);
+    bool consistent = true;
+    for (const TestFunction& f : set) {
+      if (f.kind == EventKind::contact_open) {
+        if (fam2->floppy().rattler[f.key.A] || fam2->floppy().rattler[f.key.B]) continue;
+        const Term t = evaluate_term(ev.p, f.key, Projection::automatic, 0, false);
+        consistent &= m_dir * term_rates(t, t2).r > 0;
+      } else {
+        const TermState& s = intended[f.key];
+        const Term t = evaluate_term(ev.p, f.key, s.interior ? Projection::interior : Projection::clamped,
+                                     s.end, false);
+        const TermRates r = term_rates(t, t2);
+        if (f.kind == EventKind::contact_close) {
+          consistent &= m_dir * r.r < 0;
+        } else if (s.interior) {
+          consistent &= m_dir * (t.g.s_star >= 0 ? -r.s_star : r.s_star) > 0;
+        } else {
+          consistent &= m_dir * s.end * r.s_star > 0;
+        }
+      }
+    }
+    point = stab > 1e-12 && consistent;
+    if (std::getenv("PHIGAMMA_DEBUG_EVENTS")) {
+      std::fprintf(stderr, "resolve tau=%.12f kind=%s n=%zu stab=%.3e consistent=%d\n", ev.tau,
+                   to_string(set.front().kind).c_str(), set.size(), stab, consistent);
+      if (set.size() > 3) {
+        for (const TestFunction& f : set) {
+          const Term t = evaluate_term(ev.p, f.key, Projection::automatic, 0, false);
+          std::fprintf(stderr, "   %s %d>%d a=%d @%d,%d value=%.3e rate=%.3e r-s=%.3e s*=%.6f lA=%.3f\n",
+                       to_string(f.kind).c_str(), f.key.A, f.key.B, f.key.a, f.key.shift.m1, f.key.shift.m2,
+                       f.value, f.rate, t.g.r - t.sigma, t.g.s_star, ev.p.half_length[f.key.A]);
+        }
+      }
+    }
+  }
+
+  if (point) {
+    set_family(*fam2);
+    next = make_point(ev.p);
+    rec.point = true;
+  } else {
+    // Jump change: just past the event the old family no longer exists (or is unstable); relax
+    // the true energy from there and restore the path constraint.
+    // Only the affine part of the step: near an instability the non-affine tangent diverges
+    // (~1/lambda_min) and would throw particles through each other.
+    Packing past = ev.p;
+    if (m_opt.kind == PathKind::gamma) {
+      scale_to_phi(past, ev.tau + m_dir * m_opt.jump_offset);
+    } else {
+      apply_shear(past, m_dir * m_opt.jump_offset);
+    }
+    if (!relax_after_jump(past)) return false;
+    next = make_point(past);
+    rec.point = false;
+  }
+  rec.after = next.p;
+  rec.gamma_after = next.p.box.gamma;
+  rec.phi_after = packing_fraction(next.p);
+  rec.P_after = next.e.P;
+  rec.dU = next.e.U - U0;
+  rec.dSigma = next.e.Sigma - S0;
+  rec.dG = linear_G(next.p, *m_fam) - G0;
+  rec.dphi = rec.phi_after - rec.phi;
+  const NetworkDiff dd = diff(old_network, canonical_network(m_fam->network(), next.p));
+  rec.added = dd.added;
+  rec.removed = dd.removed;
+  rec.retyped = dd.retyped;
+  m_res.events.push_back(std::move(rec));
+  return true;
+}
+
+PathResult Engine::run(const Packing& start) {
+  Packing p0 = start;
+  {
+    // Start from a force-balanced state of the true energy.
+    const auto terms = active_terms(p0, find_pair_images(p0, 0.0, PairSearch::automatic), false);
+    if (terms.empty() || gradient(terms, p0.n_dof()).cwiseAbs().maxCoeff() > 1e-12) {
+      const RelaxResult rr = relax(p0, m_opt.relax);
+      if (!rr.converged || !rr.jammed) {
+        m_res.message = rr.converged ? "the start state is not jammed" : "the start state does not relax";
+        m_res.final_state = p0;
+        return m_res;
+      }
+    }
+  }
+  set_family(FrozenNetwork::of_state(p0));
+  const CorrectorResult c0 = m_fam->correct(p0, m_opt.kind, m_opt.P_target);
+  if (!c0.converged) {
+    m_res.message = "the corrector does not converge at the start state";
+    m_res.final_state = p0;
+    return m_res;
+  }
+  Point cur = make_point(p0);
+  m_dir = m_opt.tau_end >= cur.tau ? 1.0 : -1.0;
+  // Targets to land on exactly, in path order.
+  std::vector<double> samples;
+  for (double s : m_opt.sample_at) {
+    if (m_dir * (s - cur.tau) >= 0 && m_dir * (m_opt.tau_end - s) >= 0) samples.push_back(s);
+  }
+  std::sort(samples.begin(), samples.end(), [&](double a, double b) { return m_dir * a < m_dir * b; });
+  size_t next_sample = 0;
+  std::vector<double> p_samples = m_opt.sample_pressures;
+  std::sort(p_samples.begin(), p_samples.end());
+  begin_family(cur, -1);
+  auto record_sample = [&](const Point& pt) { m_res.families.back().samples.push_back(sample(pt, *m_fam)); };
+  while (next_sample < samples.size() && samples[next_sample] == cur.tau) {
+    record_sample(cur);
+    ++next_sample;
+  }
+
+  double h = m_opt.max_step;
+  int no_grow = 0;  // no step growth for a few steps after a rejected one
+  while (m_dir * (m_opt.tau_end - cur.tau) > 0) {
+    if (m_opt.observer && !m_opt.observer(cur.tau, static_cast<int>(m_res.events.size()))) {
+      m_res.message = "stopped by the observer";
+      break;
+    }
+    if (static_cast<int>(m_res.events.size()) >= m_opt.max_events) {
+      m_res.message = "event limit reached";
+      break;
+    }
+    h = std::min({no_grow > 0 ? h : h * 2.0, step_limit(cur), m_opt.max_step});
+    if (no_grow > 0) --no_grow;
+    double target = cur.tau + m_dir * h;
+    if (next_sample < samples.size() && m_dir * (target - samples[next_sample]) >= 0) target = samples[next_sample];
+    if (m_dir * (target - m_opt.tau_end) >= 0) target = m_opt.tau_end;
+    const std::optional<Packing> trial = solve_at(cur, target);
+    if (!trial) {
+      ++m_res.rejected_steps;
+      h = 0.5 * std::abs(target - cur.tau);
+      no_grow = 4;
+      // Near a fold (saddle-node) of the family lambda_min^2 is linear in tau: extrapolate from
+      // the last two accepted states; if the fold is closer than the failing step, it ends here.
+      const double lam = instability_value(cur);
+      bool fold = h < m_opt.min_step;
+      if (std::isfinite(m_prev_lambda) && m_prev_lambda > lam && lam > 0) {
+        const double tau_fold = cur.tau + m_dir * std::abs(cur.tau - m_prev_tau) * lam * lam /
+                                              (m_prev_lambda * m_prev_lambda - lam * lam);
+        fold |= std::abs(tau_fold - cur.tau) < std::max(2.0 * std::abs(target - cur.tau), 1e-9) &&
+                std::abs(tau_fold - cur.tau) < 1e-6;
+      }
+      if (fold) {
+        TestFunction inst{EventKind::instability, TermKey{}, 0.0, 0.0, false};
+        end_family(cur, static_cast<int>(m_res.events.size()));
+        Point nxt;
+        if (!resolve(cur, {inst}, nxt)) break;
+        cur = std::move(nxt);
+        begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
+        m_prev_lambda = kNaN;
+        h = m_opt.max_step;
+      }
+      continue;
+    }
+    Point nxt = make_point(*trial);
+    nxt.tau = target;  // the nominal parameter (phi recomputed from L differs in the last bits)
+    // Crossings: valid at cur, invalid at nxt; or a Hermite dip in between (double crossing).
+    std::map<TestKey, const TestFunction*> at_next;
+    for (const TestFunction& f : nxt.tests) at_next[key_of(f)] = &f;
+    std::vector<const TestFunction*> crossed;
+    bool dip = false;
+    for (const TestFunction& f : cur.tests) {
+      const auto it = at_next.find(key_of(f));
+      if (it == at_next.end()) continue;
+      const double eps = crossing_eps(f);
+      if (f.value > -eps && it->second->value < -eps) {
+        crossed.push_back(&f);
+      } else if (f.has_rate && it->second->has_rate &&
+                 hermite_dips(f.value + eps, f.rate, it->second->value + eps, it->second->rate,
+                              std::abs(nxt.tau - cur.tau)) &&
+                 std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
+        dip = true;
+      }
+    }
+    // Pressure targets (stop and samples) on gamma paths.
+    double p_cross = kNaN;
+    bool p_stop = false;
+    if (m_opt.kind == PathKind::gamma) {
+      for (double Ps : p_samples) {
+        if ((cur.e.P - Ps) * (nxt.e.P - Ps) < 0) p_cross = Ps;
+      }
+      if (std::isfinite(m_opt.stop_pressure) && (cur.e.P - m_opt.stop_pressure) * (nxt.e.P - m_opt.stop_pressure) <= 0 &&
+          nxt.e.P != cur.e.P) {
+        p_cross = m_opt.stop_pressure;
+        p_stop = true;
+      }
+    }
+    if (std::getenv("PHIGAMMA_DEBUG_STEPS")) {
+      std::fprintf(stderr, "step tau=%.12f target=%.12f h=%.3e crossed=%zu dip=%d Pcur=%.6e Pnext=%.6e\n", cur.tau,
+                   target, h, crossed.size(), dip, cur.e.P, nxt.e.P);
+    }
+    if (crossed.empty() && dip) {
+      ++m_res.rejected_steps;
+      h = 0.5 * std::abs(target - cur.tau);
+      no_grow = 4;
+      continue;
+    }
+    if (crossed.empty()) {
+      if (std::isfinite(p_cross)) {
+        // Land on the pressure target by the secant in tau (P is smooth on the family).
+        double a = cur.tau, b = nxt.tau, Pa = cur.e.P, Pb = nxt.e.P;
+        std::optional<Packing> hit;
+        for (int it = 0; it < 60; ++it) {
+          const double m = a + (p_cross - Pa) * (b - a) / (Pb - Pa);
+          hit = solve_at(cur, m);
+          if (!hit) break;
+          const double Pm = m_fam->evaluate(*hit).P;
+          if (std::abs(Pm - p_cross) <= 1e-12 * p_cross) break;
+          if ((Pm - p_cross) * (Pa - p_cross) > 0) {
+            a = m;
+            Pa = Pm;
+          } else {
+            b = m;
+            Pb = Pm;
+          }
+        }
+        if (hit) {
+          Point hp = make_point(*hit);
+          record_sample(hp);
+          p_samples.erase(std::remove(p_samples.begin(), p_samples.end(), p_cross), p_samples.end());
+          if (p_stop) {
+            cur = std::move(hp);
+            m_res.completed = true;
+            break;
+          }
+        }
+      }
+      ++m_res.steps;
+      m_prev_lambda = instability_value(cur);
+      m_prev_tau = cur.tau;
+      if (!relax_rattlers(nxt)) {
+        // A rattler is caged somewhere in (cur, nxt]: locate the first state where it can no
+        // longer escape (bisection), and let it join the network there.
+        if (!cage_rattler(cur, nxt)) break;
+        h = m_opt.max_step;
+        continue;
+      }
+      cur = std::move(nxt);
+      m_family_states.emplace_back(cur.tau, cur.p);
+      while (next_sample < samples.size() && m_dir * (samples[next_sample] - cur.tau) <= 1e-14) {
+        if (std::abs(samples[next_sample] - cur.tau) <= 1e-14) record_sample(cur);
+        ++next_sample;
+      }
+      continue;
+    }
+    // Locate every crossing; the earliest is the event, roots within simultaneous_tol join it.
+    std::vector<std::pair<double, const TestFunction*>> roots;
+    for (const TestFunction* f : crossed) roots.emplace_back(locate(cur, *f, nxt.tau), f);
+    std::sort(roots.begin(), roots.end(), [&](const auto& a, const auto& b) { return m_dir * a.first < m_dir * b.first; });
+    const double tau_star = roots.front().first;
+    std::vector<TestFunction> set;
+    for (const auto& [tau, f] : roots) {
+      if (std::abs(tau - tau_star) <= m_opt.simultaneous_tol) set.push_back(*f);
+    }
+    const std::optional<Packing> ps = solve_at(cur, tau_star);
+    Point ev = ps ? make_point(*ps) : cur;
+    // Other functions at zero there (e.g. the other contacts of a particle becoming a rattler).
+    for (const TestFunction& f : ev.tests) {
+      if (f.kind == EventKind::instability) continue;
+      const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
+      // Joins the event if it reaches zero within simultaneous_tol of tau* along the tangent.
+      if (!listed && f.has_rate && m_dir * f.rate < 0 &&
+          std::abs(f.value) < m_opt.simultaneous_tol * std::abs(f.rate)) {
+        set.push_back(f);
+      }
+    }
+    // Samples that fall before the event.
+    while (next_sample < samples.size() && m_dir * (samples[next_sample] - ev.tau) < 0) {
+      if (const auto sp = solve_at(cur, samples[next_sample])) record_sample(make_point(*sp));
+      ++next_sample;
+    }
+    end_family(ev, static_cast<int>(m_res.events.size()));
+    Point after;
+    if (!resolve(ev, set, after)) {
+      cur = std::move(ev);
+      break;
+    }
+    cur = std::move(after);
+    begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
+    h = m_opt.max_step;
+  }
+  if (m_dir * (m_opt.tau_end - cur.tau) <= 0) m_res.completed = true;
+  if (!m_res.families.empty() && m_res.families.back().end_event == -1 && m_fam) {
+    end_family(cur, -1);
+  }
+  m_res.final_state = cur.p;
+  return m_res;
+}
+
+}  // namespace
+
+PathResult follow_path(const Packing& start, const EngineOptions& opt) { return Engine(opt).run(start); }
+
+}  // namespace phigamma

@@ -1,0 +1,50 @@
+// The continuation engine: follow a packing along its geometrical families in (phi, gamma), locate
+// every change of the contact network and tell point changes from jump changes (issue 4).
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "continuation/records.hpp"
+#include "minimize/relax.hpp"
+#include "model/packing.hpp"
+
+namespace phigamma {
+
+/// How much is computed at each sample.
+enum class SampleDetail {
+  basic,          ///< gamma, phi, P, U, Sigma, contacts
+  moduli,         ///< + G, G_affine, G_nonaffine, smallest eigenvalue (linear response)
+  decomposition,  ///< + G1, G2, G3, (dphi/dgamma)_P and d2phi/dgamma2 (stress-dilatancy stencil)
+};
+
+struct EngineOptions {
+  PathKind kind = PathKind::pressure;
+  double P_target = 1e-7;   ///< pressure paths: the fixed pressure [epsilon/sigma_s^2]
+  double tau_end = 1.0;     ///< end of the path parameter (gamma, or phi for gamma paths)
+  /// gamma paths: stop where P reaches this value (located like an event); NaN: no such stop.
+  double stop_pressure = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> sample_at;         ///< path parameters to sample at (any order)
+  std::vector<double> sample_pressures;  ///< gamma paths: also sample where P crosses these
+  bool sample_family_ends = true;        ///< sample at the start and end of every family
+  SampleDetail detail = SampleDetail::moduli;
+  bool family_curvature = true;  ///< d2phi/dgamma2 of every family (stencil near its middle)
+  double max_step = 1e-2;        ///< largest step in tau
+  double min_step = 1e-14;       ///< below this a failing corrector ends the family (instability)
+  double locate_tol = 1e-12;     ///< root tolerance in tau (GSL Brent)
+  double simultaneous_tol = 1e-10;  ///< roots closer than this are one event
+  /// Jump changes: relax from this far past the event (in tau), after the instability of the
+  /// old family, with FIRE then Newton; pressure paths then restore P_t by the paper protocol.
+  double jump_offset = 1e-6;
+  RelaxOptions relax;
+  int max_events = 100000;
+  /// Progress: (tau, events so far); return false to stop.
+  std::function<bool(double, int)> observer;
+};
+
+/// Follow the path from `start` (relaxed first if it is not force balanced; pressure paths are
+/// first brought to P_t at the start's gamma). Never throws on physics failures: see the result.
+PathResult follow_path(const Packing& start, const EngineOptions& opt);
+
+}  // namespace phigamma

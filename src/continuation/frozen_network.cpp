@@ -1,0 +1,188 @@
+// The frozen-network problem of a family.
+#include "continuation/frozen_network.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+
+#include "model/energy.hpp"
+#include "model/neighbour_list.hpp"
+#include "model/stress.hpp"
+
+namespace phigamma {
+
+GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int n_zero) {
+  GaugedSolve out;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()));
+  const Eigen::VectorXd& lam = es.eigenvalues();
+  const int n = static_cast<int>(lam.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int c) { return std::abs(lam[a]) < std::abs(lam[c]); });
+  std::vector<char> keep(n, 1);
+  for (int k = 0; k < std::min(n_zero, n); ++k) keep[order[k]] = 0;
+  out.min_eigenvalue = std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd c = es.eigenvectors().transpose() * b;
+  Eigen::MatrixXd y = Eigen::MatrixXd::Zero(n, b.cols());
+  for (int k = 0; k < n; ++k) {
+    if (!keep[k]) continue;
+    out.min_eigenvalue = std::min(out.min_eigenvalue, lam[k]);
+    y.row(k) = c.row(k) / lam[k];
+  }
+  out.x = es.eigenvectors() * y;
+  return out;
+}
+
+FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy)
+    : m_network(std::move(backbone)), m_floppy(std::move(floppy)) {
+  m_dofs = non_rattler_dofs(p, m_floppy);
+  const int n = static_cast<int>(m_dofs.size());
+  m_translations = Eigen::MatrixXd::Zero(n, 2);
+  for (int a = 0; a < n; ++a) {
+    const int c = m_dofs[a] % p.dof_per_particle();
+    if (c < 2) m_translations(a, c) = 1.0;
+  }
+  if (n > 0) {
+    m_translations.col(0).normalize();
+    m_translations.col(1).normalize();
+  }
+}
+
+FrozenNetwork FrozenNetwork::of_state(const Packing& p) {
+  const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), true);
+  FloppyParticles floppy = find_floppy_particles(p, terms);
+  Network backbone = network_of(backbone_terms(terms, floppy));
+  return FrozenNetwork(p, std::move(backbone), std::move(floppy));
+}
+
+FrozenEvaluation FrozenNetwork::evaluate(const Packing& p) const {
+  FrozenEvaluation e;
+  e.terms = frozen_terms(p, m_network.terms, true);
+  e.U = energy(e.terms);
+  e.P = pressure(e.terms, p.box);
+  e.Sigma = shear_stress(e.terms, p.box);
+  const int n = static_cast<int>(m_dofs.size());
+  const Eigen::VectorXd g = gradient(e.terms, p.n_dof());
+  const Eigen::MatrixXd H = hessian_dense(e.terms, p.n_dof());
+  e.affine = affine_derivatives(e.terms, p.n_dof());
+  e.g.resize(n);
+  e.H.resize(n, n);
+  e.Xi.resize(n, 2);
+  for (int a = 0; a < n; ++a) {
+    e.g[a] = g[m_dofs[a]];
+    e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
+    e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+    for (int b = 0; b < n; ++b) e.H(a, b) = H(m_dofs[a], m_dofs[b]);
+  }
+  return e;
+}
+
+Eigen::MatrixXd FrozenNetwork::stability_matrix(const Packing& p, PathKind kind,
+                                                const FrozenEvaluation& e, double P_target) const {
+  const int n = static_cast<int>(m_dofs.size());
+  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
+  if (kind != PathKind::pressure) return Pi * e.H * Pi;
+  // Enthalpy E = U + P_t A in (q, ln lambda): dE/dln lambda = U_lambda + 2 P_t A.
+  Eigen::MatrixXd K(n + 1, n + 1);
+  K.topLeftCorner(n, n) = Pi * e.H * Pi;
+  K.topRightCorner(n, 1) = Pi * e.Xi.col(1);
+  K.bottomLeftCorner(1, n) = (Pi * e.Xi.col(1)).transpose();
+  K(n, n) = e.affine.d2U(1, 1) + 4.0 * P_target * p.box.area();
+  return K;
+}
+
+double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
+  const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
+  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(K.rows(), 1);
+  return gauged_solve(K, zero, 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes)).min_eigenvalue;
+}
+
+CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target) const {
+  CorrectorResult res;
+  const int n = static_cast<int>(m_dofs.size());
+  const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
+  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
+  // Merit in force units: max |dU/dq| and, for pressure paths, |P - P_t| L.
+  auto merit = [&](const FrozenEvaluation& e, const Packing& s) {
+    const double r = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
+    return kind == PathKind::pressure ? std::max(r, std::abs(e.P - P_target) * s.box.L) : r;
+  };
+  FrozenEvaluation e = evaluate(p);
+  double m = merit(e, p);
+  double best = m;
+  int stalled = 0;
+  for (int it = 0; it < 40; ++it) {
+    res.iterations = it;
+    if (m < 1e-16) break;
+    if (m < 0.5 * best) {
+      best = m;
+      stalled = 0;
+    } else if (++stalled >= 4) {
+      break;  // at the round-off floor
+    }
+    const double A = p.box.area();
+    const Eigen::MatrixXd K = stability_matrix(p, kind, e, P_target);
+    Eigen::VectorXd rhs(K.rows());
+    rhs.head(n) = -(Pi * e.g);
+    if (kind == PathKind::pressure) rhs[n] = -(e.affine.dU[1] + 2.0 * P_target * A);
+    const GaugedSolve sol = gauged_solve(K, rhs, n_zero);
+    // Full Newton steps: near a fold the merit may rise for a step or two before the quadratic
+    // convergence sets in (a backtracking search was tried and crawls there instead).
+    for (int a = 0; a < n; ++a) p.q[m_dofs[a]] += sol.x(a, 0);
+    if (kind == PathKind::pressure) apply_scaling(p, std::exp(std::clamp(sol.x(n, 0), -0.01, 0.01)));
+    e = evaluate(p);
+    m = merit(e, p);
+    if (!std::isfinite(m)) break;
+  }
+  res.residual = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
+  if (kind == PathKind::pressure) res.pressure_error = std::abs(e.P - P_target) / P_target;
+  // P carries an absolute round-off of ~1e-16 sigma_s in each overlap (r is ~1, the overlap ~P):
+  // relative 1e-10 is reachable for P >~ 1e-5, below that the floor is ~1e-15 absolute.
+  res.converged = res.residual < 1e-12 &&
+                  (kind != PathKind::pressure || res.pressure_error * P_target < 1e-10 * P_target + 2e-15);
+  return res;
+}
+
+Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
+  Tangent t;
+  const int n = static_cast<int>(m_dofs.size());
+  const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
+  t.v = Eigen::VectorXd::Zero(p.n_dof());
+  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
+  const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
+  Eigen::VectorXd rhs(K.rows());
+  switch (kind) {
+    case PathKind::phi:  // tau = gamma at fixed box size
+      t.dgamma = 1.0;
+      rhs = -(Pi * e.Xi.col(0));
+      break;
+    case PathKind::gamma: {  // tau = phi: ln lambda = -ln(phi)/2
+      t.dlnlambda = -1.0 / (2.0 * packing_fraction(p));
+      rhs = -(Pi * e.Xi.col(1)) * t.dlnlambda;
+      break;
+    }
+    case PathKind::pressure:  // tau = gamma, ln lambda free, P fixed
+      t.dgamma = 1.0;
+      rhs.head(n) = -(Pi * e.Xi.col(0));
+      rhs[n] = -e.affine.d2U(1, 0);
+      break;
+  }
+  const GaugedSolve s = gauged_solve(K, rhs, n_zero);
+  for (int a = 0; a < n; ++a) t.v[m_dofs[a]] = s.x(a, 0);
+  if (kind == PathKind::pressure) t.dlnlambda = s.x(n, 0);
+  t.min_eigenvalue = s.min_eigenvalue;
+  return t;
+}
+
+void FrozenNetwork::predict(Packing& p, PathKind, const Tangent& t, double dtau) {
+  p.q += dtau * t.v;
+  if (t.dgamma != 0) apply_shear(p, dtau * t.dgamma);
+  if (t.dlnlambda != 0) apply_scaling(p, std::exp(dtau * t.dlnlambda));
+}
+
+}  // namespace phigamma

@@ -1,0 +1,85 @@
+// A geometrical family as a smooth problem: the backbone contact network frozen with its
+// projection states, its Newton corrector, tangent and test functions (MODEL.md section 10).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "continuation/path.hpp"
+#include "mechanics/rattlers.hpp"
+#include "model/affine.hpp"
+#include "model/contact_network.hpp"
+#include "model/packing.hpp"
+#include "model/terms.hpp"
+
+namespace phigamma {
+
+/// Energy, gradient and Hessian of the frozen network, restricted to the non-rattler degrees of
+/// freedom, with the affine derivatives (Xi restricted too).
+struct FrozenEvaluation {
+  std::vector<Term> terms;   ///< frozen terms (with Hessians)
+  double U = 0, P = 0, Sigma = 0;
+  Eigen::VectorXd g;         ///< dU/dq on the free dofs
+  Eigen::MatrixXd H;         ///< d2U/dq2 on the free dofs
+  AffineDerivatives affine;  ///< on all of q
+  Eigen::MatrixXd Xi;        ///< n_free x 2 (shear, scaling)
+};
+
+/// d(state)/d(tau) along a path: non-affine velocity on all of q (zero on rattlers), the rate of
+/// ln lambda (box scale) and of gamma. The affine part is implied by the rates.
+struct Tangent {
+  Eigen::VectorXd v;
+  double dlnlambda = 0;
+  double dgamma = 0;
+  double min_eigenvalue = 0;  ///< smallest non-trivial eigenvalue of the stability matrix
+};
+
+struct CorrectorResult {
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0;  ///< max |dU/dq| on the free dofs at the end
+  double pressure_error = 0;  ///< |P - P_t| / P_t for pressure paths
+};
+
+/// The frozen problem of one family.
+class FrozenNetwork {
+ public:
+  FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy);
+  /// The family of a (relaxed) state: backbone of the true active terms, rattlers and sliders.
+  static FrozenNetwork of_state(const Packing& p);
+
+  const Network& network() const { return m_network; }
+  const FloppyParticles& floppy() const { return m_floppy; }
+  const std::vector<int>& free_dofs() const { return m_dofs; }
+
+  FrozenEvaluation evaluate(const Packing& p) const;
+  /// Newton on the frozen energy at the box of p (gamma and phi paths), or on (q, ln lambda) with
+  /// P = P_t (pressure paths, the symmetric enthalpy Hessian). Updates p.
+  CorrectorResult correct(Packing& p, PathKind kind, double P_target) const;
+  /// Tangent d/dtau (tau = gamma for pressure and phi paths, phi for gamma paths).
+  Tangent tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
+  /// Move p by dtau along the tangent (affine map plus non-affine displacement).
+  static void predict(Packing& p, PathKind kind, const Tangent& t, double dtau);
+  /// Smallest non-trivial eigenvalue of H (gamma, phi paths) or of the enthalpy Hessian
+  /// K = [[H, Xi_lambda], [Xi_lambda^T, U_lambda lambda + 4 P A]] (pressure paths).
+  double stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
+
+ private:
+  Eigen::MatrixXd stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
+                                   double P_target) const;
+  Network m_network;
+  FloppyParticles m_floppy;
+  std::vector<int> m_dofs;
+  Eigen::MatrixXd m_translations;  ///< n_free x 2, orthonormal
+};
+
+/// Solve M x = b with the pseudo-inverse of a symmetric M after dropping the `n_zero` eigenvalues
+/// of smallest magnitude (the gauge modes); also returns the smallest remaining eigenvalue.
+struct GaugedSolve {
+  Eigen::MatrixXd x;
+  double min_eigenvalue = 0;
+};
+GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int n_zero);
+
+}  // namespace phigamma

@@ -1,0 +1,69 @@
+// What the continuation engine records: samples, families and events (FORMATS.md "Family file").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "continuation/path.hpp"
+#include "continuation/test_functions.hpp"
+#include "model/contact_network.hpp"
+#include "model/packing.hpp"
+
+namespace phigamma {
+
+/// One state on a family. Moduli in epsilon/sigma_s^2. NaN where not computed.
+struct Sample {
+  double gamma = 0, phi = 0, P = 0, U = 0, Sigma = 0;
+  double G = 0, G_affine = 0, G_nonaffine = 0;
+  double G1 = 0, G2 = 0, G3 = 0;  ///< paper Eq. (7) from the family's fixed-P curves
+  double dphi_dgamma_P = 0;       ///< from the stencil of G1..G3 (NaN without it)
+  double curvature = 0;           ///< d2phi/dgamma2 at fixed P (NaN without it)
+  double min_eigenvalue = 0;      ///< of the path's stability matrix
+  int contacts = 0;               ///< N_c of the backbone
+  int rattlers = 0;
+};
+
+/// A geometrical family met along a path.
+struct FamilyRecord {
+  int id = 0;
+  PathKind path = PathKind::pressure;
+  Network network;        ///< canonical (primary-cell gauge) backbone network
+  std::string signature;  ///< signature(network)
+  std::vector<Sample> samples;
+  int start_event = -1, end_event = -1;
+  /// d2phi/dgamma2 at fixed P near the middle of the family (pressure paths: from the exact
+  /// tangents of consecutive steps; other paths: mean of the sample stencils), and its class.
+  double curvature = 0;
+  std::string klass = "undetermined";  ///< "upward" (> 0), "downward" (< 0) or "undetermined"
+  double tau_start = 0, tau_end = 0;   ///< path parameter range
+  double gamma_min = 0, gamma_max = 0, phi_min = 0, phi_max = 0, P_min = 0, P_max = 0;
+  /// Fits G = G0 + eta P and G_nonaffine = G0' + eta' P over the samples (families followed in
+  /// pressure, i.e. gamma paths), with standard errors; NaN otherwise.
+  double G0 = 0, eta = 0, G0_err = 0, eta_err = 0;
+  double G0_na = 0, eta_na = 0;
+  Packing first_state;  ///< state at the start of the family
+};
+
+/// A change of the contact network (or an instability) along a path.
+struct EventRecord {
+  EventKind kind = EventKind::contact_open;
+  bool point = true;  ///< point change (state continuous) or jump change
+  double tau = 0;     ///< path parameter at the event
+  double gamma = 0, phi = 0, P = 0;                    ///< before
+  double gamma_after = 0, phi_after = 0, P_after = 0;  ///< after
+  double dU = 0, dSigma = 0, dG = 0, dphi = 0;
+  std::vector<TermState> added, removed, retyped;
+  Packing before, after;
+  int family_before = -1, family_after = -1;
+};
+
+struct PathResult {
+  std::vector<FamilyRecord> families;
+  std::vector<EventRecord> events;
+  Packing final_state;
+  bool completed = false;  ///< reached the end of the path
+  std::string message;     ///< why it stopped early
+  long steps = 0, rejected_steps = 0, corrector_iterations = 0;
+};
+
+}  // namespace phigamma
