@@ -6,6 +6,7 @@ add_executable(phigamma
   cmd_relax.cpp
   cmd_modulus.cpp
   cmd_modes.cpp
+  cmd_family.cpp
 )
 target_link_libraries(phigamma PRIVATE phigamma::core phigamma::io CLI11::CLI11)
 target_compile_options(phigamma PRIVATE -Wall -Wextra)

@@ -38,8 +38,8 @@ void add_jam(CLI::App& app, const Context& ctx) {
   c->add_option("--ladder-points", o->ladder_points, "rungs of the ladder")->capture_default_str();
   c->add_option("-o,--output", o->output, "output HDF5 file")->required();
   c->callback([o, &ctx]() {
-    if (!(o->P > 0)) throw std::invalid_argument("--P must be > 0 (got " + std::to_string(o->P) + ")");
-    if (!(o->R >= 1)) throw std::invalid_argument("--R must be >= 1 (got " + std::to_string(o->R) + ")");
+    if (!(o->P > 0)) throw std::invalid_argument("--P must be > 0 (got " + num(o->P) + ")");
+    if (!(o->R >= 1)) throw std::invalid_argument("--R must be >= 1 (got " + num(o->R) + ")");
     if (o->N < 2 || o->N % 2) throw std::invalid_argument("--N must be even and >= 2 (got " + std::to_string(o->N) + ")");
     const std::vector<double> targets =
         o->ladder ? log_spaced(o->P, o->P_max, o->ladder_points) : std::vector<double>{o->P};
@@ -66,7 +66,7 @@ void add_jam(CLI::App& app, const Context& ctx) {
     for (double P_t : targets) {
       results.push_back(compress_to_pressure(cur, P_t, {}, observer));
       if (!results.back().converged) {
-        throw std::runtime_error("compression to P = " + std::to_string(P_t) +
+        throw std::runtime_error("compression to P = " + num(P_t) +
                                  " failed: " + results.back().message);
       }
       cur = results.back().packing;

@@ -1,6 +1,7 @@
 // Registration of the subcommands of the phigamma program.
 #pragma once
 
+#include <cstdio>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -18,10 +19,18 @@ struct Context {
   }
 };
 
+/// A number for messages: "%g" (std::to_string prints 1e-7 as "0.000000").
+inline std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 void add_jam(CLI::App& app, const Context& ctx);
 void add_eval(CLI::App& app, const Context& ctx);
 void add_relax(CLI::App& app, const Context& ctx);
 void add_modulus(CLI::App& app, const Context& ctx);
 void add_modes(CLI::App& app, const Context& ctx);
+void add_family(CLI::App& app, const Context& ctx);
 
 }  // namespace phigamma::app

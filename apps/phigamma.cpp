@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   app::add_relax(app, ctx);
   app::add_modulus(app, ctx);
   app::add_modes(app, ctx);
+  app::add_family(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

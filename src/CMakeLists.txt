@@ -32,11 +32,14 @@ add_library(phigamma_core
   mechanics/modulus_report.cpp
   protocols/initial_condition.cpp
   protocols/compression.cpp
+  analysis/linear_fit.cpp
   continuation/path.cpp
+  continuation/records.cpp
   continuation/frozen_network.cpp
   continuation/test_functions.cpp
   continuation/stress_dilatancy.cpp
   continuation/engine.cpp
+  continuation/stepper.cpp
 )
 target_include_directories(phigamma_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -2,8 +2,6 @@
 #include "continuation/engine.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -11,6 +9,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
+#include "analysis/linear_fit.hpp"
 #include "continuation/frozen_network.hpp"
 #include "continuation/stress_dilatancy.hpp"
 #include "continuation/test_functions.hpp"
@@ -95,10 +94,6 @@ std::optional<Packing> Engine::solve_at(const Point& base, double tau) {
   }
   const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
   m_res.corrector_iterations += c.iterations;
-  if (!c.converged && std::getenv("PHIGAMMA_DEBUG_CORRECTOR")) {
-    std::fprintf(stderr, "corrector failed: dtau=%.3e it=%d res=%.3e perr=%.3e\n", tau - base.tau, c.iterations,
-                 c.residual, c.pressure_error);
-  }
   if (!c.converged) return std::nullopt;
   return p;
 }
@@ -198,6 +193,27 @@ void Engine::end_family(const Point& pt, int end_event) {
     if (d.valid) f.curvature = d.d2phi_dgamma2_P;
   }
   f.klass = !std::isfinite(f.curvature) ? "undetermined" : f.curvature > 0 ? "upward" : "downward";
+  f.G0 = f.eta = f.G0_err = f.eta_err = f.G0_na = f.eta_na = kNaN;
+  if (m_opt.kind == PathKind::gamma) {
+    // Followed in pressure: G = G0 + eta P and G_nonaffine = G0' + eta' P over the samples.
+    std::vector<double> P, G, Gna;
+    for (const Sample& s : f.samples) {
+      P.push_back(s.P);
+      G.push_back(s.G);
+      Gna.push_back(s.G_nonaffine);
+    }
+    const LinearFit g = linear_fit(P, G), na = linear_fit(P, Gna);
+    if (g.valid) {
+      f.G0 = g.intercept;
+      f.eta = g.slope;
+      f.G0_err = g.intercept_err;
+      f.eta_err = g.slope_err;
+    }
+    if (na.valid) {
+      f.G0_na = na.intercept;
+      f.eta_na = na.slope;
+    }
+  }
   m_family_states.clear();
 }
 
@@ -304,6 +320,7 @@ bool Engine::relax_rattlers(Point& pt) {
 bool Engine::cage_rattler(Point& cur, const Point& caged) {
   double lo = cur.tau, hi = caged.tau;
   Point at_lo = cur;
+  Point at_hi = caged;  // rattlers relaxed into their (too small) cage
   while (std::abs(hi - lo) > m_opt.locate_tol) {
     const double mid = 0.5 * (lo + hi);
     std::optional<Packing> p = solve_at(cur, mid);
@@ -321,6 +338,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
       at_lo = std::move(pm);
     } else {
       hi = mid;
+      at_hi = std::move(pm);
     }
   }
   // At lo the rattler still fits, touching its cage: the true contacts there define the network.
@@ -335,8 +353,10 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma, G0 = linear_G(at_lo.p, *m_fam);
   const Network old_network = canonical_network(m_fam->network(), at_lo.p);
   end_family(at_lo, static_cast<int>(m_res.events.size()));
-  // Contacts of the rattler within round-off of touching count as closed.
-  Packing touching = at_lo.p;
+  // The cage closes between lo and hi (< locate_tol apart). At hi the rattler, relaxed to force
+  // balance, presses on every wall of its cage (at lo it touches only the wall FIRE stopped at):
+  // those contacts, and any within round-off of touching, form the new network.
+  Packing touching = at_hi.p;
   FrozenNetwork fam2 = FrozenNetwork::of_state(touching);
   {
     const auto all = candidate_terms(touching, find_pair_images(touching, 0.0, PairSearch::automatic), true);
@@ -421,11 +441,6 @@ bool Engine::relax_after_jump(Packing& past) {
     Packing corrected = past;
     const CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
     const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
-    if (std::getenv("PHIGAMMA_DEBUG_EVENTS")) {
-      std::fprintf(stderr, "relax_after_jump method %d: corrector conv=%d res=%.2e perr=%.2e stab=%.3e rattlers=%d sliders=%d extra=%d\n",
-                   method, c.converged, c.residual, c.pressure_error, stab, m_fam->floppy().n_rattlers,
-                   m_fam->floppy().n_sliders, m_fam->floppy().extra_zero_modes);
-    }
     if (c.converged && stab > 0) {
       past = corrected;
       m_res.message.clear();
@@ -433,12 +448,6 @@ bool Engine::relax_after_jump(Packing& past) {
     }
     m_res.message = "no stable family after a jump change";
     if (m_opt.kind != PathKind::pressure) break;
-  }
-  if (const char* dump = std::getenv("PHIGAMMA_DUMP_FAILED")) {
-    FILE* fp = std::fopen(dump, "w");
-    std::fprintf(fp, "%d %.17g %.17g %.17g\n", start.N(), start.aspect_ratio, start.box.L, start.box.gamma);
-    for (int k = 0; k < start.n_dof(); ++k) std::fprintf(fp, "%.17g\n", start.q[k]);
-    std::fclose(fp);
   }
   return false;
 }
@@ -513,18 +522,6 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
       }
     }
     point = stab > 1e-12 && consistent;
-    if (std::getenv("PHIGAMMA_DEBUG_EVENTS")) {
-      std::fprintf(stderr, "resolve tau=%.12f kind=%s n=%zu stab=%.3e consistent=%d\n", ev.tau,
-                   to_string(set.front().kind).c_str(), set.size(), stab, consistent);
-      if (set.size() > 3) {
-        for (const TestFunction& f : set) {
-          const Term t = evaluate_term(ev.p, f.key, Projection::automatic, 0, false);
-          std::fprintf(stderr, "   %s %d>%d a=%d @%d,%d value=%.3e rate=%.3e r-s=%.3e s*=%.6f lA=%.3f\n",
-                       to_string(f.kind).c_str(), f.key.A, f.key.B, f.key.a, f.key.shift.m1, f.key.shift.m2,
-                       f.value, f.rate, t.g.r - t.sigma, t.g.s_star, ev.p.half_length[f.key.A]);
-        }
-      }
-    }
   }
 
   if (point) {
@@ -676,10 +673,6 @@ PathResult Engine::run(const Packing& start) {
         p_cross = m_opt.stop_pressure;
         p_stop = true;
       }
-    }
-    if (std::getenv("PHIGAMMA_DEBUG_STEPS")) {
-      std::fprintf(stderr, "step tau=%.12f target=%.12f h=%.3e crossed=%zu dip=%d Pcur=%.6e Pnext=%.6e\n", cur.tau,
-                   target, h, crossed.size(), dip, cur.e.P, nxt.e.P);
     }
     if (crossed.empty() && dip) {
       ++m_res.rejected_steps;

@@ -66,4 +66,9 @@ struct PathResult {
   long steps = 0, rejected_steps = 0, corrector_iterations = 0;
 };
 
+/// Append the families and events of `from` to `into`, renumbering family ids and the event
+/// indices they refer to (used to merge the paths of a map). Counters are summed; `completed`
+/// and `message` keep the first failure.
+void append_path(PathResult& into, PathResult from);
+
 }  // namespace phigamma

@@ -4,6 +4,7 @@ add_library(phigamma_io
   h5_util.cpp
   provenance.cpp
   packing_io.cpp
+  family_io.cpp
   json_report.cpp
   progress.cpp
 )
