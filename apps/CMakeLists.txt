@@ -7,6 +7,7 @@ add_executable(phigamma
   cmd_modulus.cpp
   cmd_modes.cpp
   cmd_family.cpp
+  cmd_map.cpp
 )
 target_link_libraries(phigamma PRIVATE phigamma::core phigamma::io CLI11::CLI11)
 target_compile_options(phigamma PRIVATE -Wall -Wextra)

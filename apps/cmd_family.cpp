@@ -8,7 +8,6 @@
 #include "commands.hpp"
 #include "continuation/engine.hpp"
 #include "continuation/stepper.hpp"
-#include "io/atomic_file.hpp"
 #include "io/family_io.hpp"
 #include "io/packing_io.hpp"
 #include "io/progress.hpp"
@@ -90,7 +89,7 @@ void add_family(CLI::App& app, const Context& ctx) {
     // phi paths up to a pressure: run to phi = 0.99 (never reached) and stop at the pressure.
     const double tau_end = !std::isnan(o->to) ? o->to : (kind == PathKind::gamma ? 0.99 : tau0);
     if (o->stepper && !std::isnan(o->to_pressure)) throw std::invalid_argument("--stepper needs --to");
-    AtomicOutput out(o->output);
+    require_output_directory(o->output);
     Progress progress(o->stepper ? "stepper" : "family", 1000);
     auto observer = [&, tau0, tau_end](double tau, int events) {
       const double f = tau_end != tau0 ? (tau - tau0) / (tau_end - tau0) : 1.0;
@@ -133,8 +132,7 @@ void add_family(CLI::App& app, const Context& ctx) {
       r = follow_path(start, eo);
     }
     progress.finish(std::to_string(r.events.size()) + " events");
-    write_family_file(out.temp_path(), r, ctx.provenance(config));
-    out.commit();
+    write_family_file(o->output, r, ctx.provenance(config));
     print_summary(r, o->stepper ? "stepper" : "continuation");
     if (!r.completed) throw std::runtime_error("the path stopped early (" + r.message + "); the families so far are in " + o->output);
   });

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -26,11 +28,20 @@ inline std::string num(double v) {
   return buf;
 }
 
+/// Fail early (before a long run) if the directory of an output file does not exist.
+inline void require_output_directory(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+    throw std::runtime_error("output directory '" + dir.string() + "' does not exist");
+  }
+}
+
 void add_jam(CLI::App& app, const Context& ctx);
 void add_eval(CLI::App& app, const Context& ctx);
 void add_relax(CLI::App& app, const Context& ctx);
 void add_modulus(CLI::App& app, const Context& ctx);
 void add_modes(CLI::App& app, const Context& ctx);
 void add_family(CLI::App& app, const Context& ctx);
+void add_map(CLI::App& app, const Context& ctx);
 
 }  // namespace phigamma::app

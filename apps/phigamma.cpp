@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   app::add_modulus(app, ctx);
   app::add_modes(app, ctx);
   app::add_family(app, ctx);
+  app::add_map(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -40,11 +40,12 @@ add_library(phigamma_core
   continuation/stress_dilatancy.cpp
   continuation/engine.cpp
   continuation/stepper.cpp
+  maps/phi_gamma_map.cpp
 )
 target_include_directories(phigamma_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(phigamma_core PUBLIC cxx_std_20)
-target_link_libraries(phigamma_core PUBLIC Eigen3::Eigen GSL::gsl PRIVATE CGAL::CGAL)
+target_link_libraries(phigamma_core PUBLIC Eigen3::Eigen GSL::gsl Threads::Threads PRIVATE CGAL::CGAL)
 target_compile_options(phigamma_core PRIVATE -Wall -Wextra)
 add_library(phigamma::core ALIAS phigamma_core)
 

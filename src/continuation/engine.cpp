@@ -19,6 +19,7 @@
 #include "minimize/relax_at_pressure.hpp"
 #include "model/crossings.hpp"
 #include "model/energy.hpp"
+#include "model/stress.hpp"
 #include "model/neighbour_list.hpp"
 #include "protocols/compression.hpp"
 
@@ -57,6 +58,10 @@ class Engine {
   void set_family(const FrozenNetwork& fam) { m_fam.emplace(fam); }
   // --- records
   Sample sample(const Point& pt, const FrozenNetwork& fam);
+  void add_sample(FamilyRecord& f, const Point& pt) {
+    f.samples.push_back(sample(pt, *m_fam));
+    if (m_opt.keep_sample_states) f.sample_states.push_back(pt.p);
+  }
   void begin_family(const Point& pt, int start_event);
   void end_family(const Point& pt, int end_event);
   double linear_G(const Packing& p, const FrozenNetwork& fam);
@@ -153,7 +158,7 @@ void Engine::begin_family(const Point& pt, int start_event) {
   if (start_event >= 0) m_res.events[start_event].family_after = f.id;
   f.tau_start = f.tau_end = pt.tau;
   f.first_state = pt.p;
-  if (m_opt.sample_family_ends) f.samples.push_back(sample(pt, *m_fam));
+  if (m_opt.sample_family_ends) add_sample(f, pt);
   m_res.families.push_back(std::move(f));
   m_family_states.clear();
   m_family_states.emplace_back(pt.tau, pt.p);
@@ -166,7 +171,7 @@ void Engine::end_family(const Point& pt, int end_event) {
   f.tau_end = pt.tau;
   if (m_opt.sample_family_ends && (f.samples.empty() || f.samples.back().gamma != pt.p.box.gamma ||
                                    f.samples.back().phi != packing_fraction(pt.p))) {
-    f.samples.push_back(sample(pt, *m_fam));
+    add_sample(f, pt);
   }
   m_family_states.emplace_back(pt.tau, pt.p);
   // Ranges over the samples and the end states.
@@ -431,6 +436,7 @@ bool Engine::relax_after_jump(Packing& past) {
     if (!usable) continue;
     if (!rr.jammed) {
       m_res.message = "the packing unjammed in a jump change";
+      m_res.unjammed = true;
       return false;
     }
     if (has_crossed_segments(past)) {
@@ -539,7 +545,25 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
     } else {
       apply_shear(past, m_dir * m_opt.jump_offset);
     }
-    if (!relax_after_jump(past)) return false;
+    if (!relax_after_jump(past)) {
+      if (m_res.unjammed) {
+        // A jump into an unjammed state (possible on fixed-gamma paths: the new state's phi_J is
+        // above phi): recorded, and the path ends on the relaxed unjammed state.
+        rec.point = false;
+        rec.after = past;
+        rec.gamma_after = past.box.gamma;
+        rec.phi_after = packing_fraction(past);
+        const auto terms = active_terms(past, find_pair_images(past, 0.0, PairSearch::automatic), false);
+        rec.P_after = pressure(terms, past.box);
+        rec.dU = energy(terms) - U0;
+        rec.dSigma = -S0;
+        rec.dG = -G0;
+        rec.dphi = rec.phi_after - rec.phi;
+        m_res.events.push_back(std::move(rec));
+        m_res.final_state = past;
+      }
+      return false;
+    }
     next = make_point(past);
     rec.point = false;
   }
@@ -592,7 +616,7 @@ PathResult Engine::run(const Packing& start) {
   std::vector<double> p_samples = m_opt.sample_pressures;
   std::sort(p_samples.begin(), p_samples.end());
   begin_family(cur, -1);
-  auto record_sample = [&](const Point& pt) { m_res.families.back().samples.push_back(sample(pt, *m_fam)); };
+  auto record_sample = [&](const Point& pt) { add_sample(m_res.families.back(), pt); };
   while (next_sample < samples.size() && samples[next_sample] == cur.tau) {
     record_sample(cur);
     ++next_sample;
@@ -768,7 +792,7 @@ PathResult Engine::run(const Packing& start) {
   if (!m_res.families.empty() && m_res.families.back().end_event == -1 && m_fam) {
     end_family(cur, -1);
   }
-  m_res.final_state = cur.p;
+  if (!m_res.unjammed) m_res.final_state = cur.p;
   return m_res;
 }
 

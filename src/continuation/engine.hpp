@@ -29,6 +29,7 @@ struct EngineOptions {
   std::vector<double> sample_pressures;  ///< gamma paths: also sample where P crosses these
   bool sample_family_ends = true;        ///< sample at the start and end of every family
   SampleDetail detail = SampleDetail::moduli;
+  bool keep_sample_states = false;  ///< also store the packing of every sample (FamilyRecord)
   bool family_curvature = true;  ///< d2phi/dgamma2 of every family (stencil near its middle)
   double max_step = 1e-2;        ///< largest step in tau
   double min_step = 1e-14;       ///< below this a failing corrector ends the family (instability)

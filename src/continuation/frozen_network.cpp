@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
@@ -18,6 +19,12 @@ namespace phigamma {
 
 GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int n_zero) {
   GaugedSolve out;
+  if (M.rows() != M.cols() || M.rows() != b.rows()) throw std::logic_error("gauged_solve: dimension mismatch");
+  if (M.rows() == 0) {  // no backbone: nothing is held, nothing to follow
+    out.min_eigenvalue = -std::numeric_limits<double>::infinity();
+    out.x = Eigen::MatrixXd::Zero(0, b.cols());
+    return out;
+  }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()));
   const Eigen::VectorXd& lam = es.eigenvalues();
   const int n = static_cast<int>(lam.size());

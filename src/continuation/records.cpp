@@ -22,6 +22,7 @@ void append_path(PathResult& into, PathResult from) {
   }
   if (into.completed && !from.completed) into.message = from.message;
   into.completed = into.completed && from.completed;
+  into.unjammed = into.unjammed || from.unjammed;
   into.final_state = std::move(from.final_state);
   into.steps += from.steps;
   into.rejected_steps += from.rejected_steps;

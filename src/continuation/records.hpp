@@ -42,6 +42,7 @@ struct FamilyRecord {
   double G0 = 0, eta = 0, G0_err = 0, eta_err = 0;
   double G0_na = 0, eta_na = 0;
   Packing first_state;  ///< state at the start of the family
+  std::vector<Packing> sample_states;  ///< with EngineOptions::keep_sample_states: one per sample
 };
 
 /// A change of the contact network (or an instability) along a path.
@@ -62,6 +63,9 @@ struct PathResult {
   std::vector<EventRecord> events;
   Packing final_state;
   bool completed = false;  ///< reached the end of the path
+  /// Stopped because a jump change unjammed the packing (last event: jump with family_after
+  /// -1; final_state: the relaxed unjammed state).
+  bool unjammed = false;
   std::string message;     ///< why it stopped early
   long steps = 0, rejected_steps = 0, corrector_iterations = 0;
 };

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 
 #include "io/atomic_file.hpp"
 #include "io/h5_util.hpp"
@@ -64,7 +65,7 @@ void write_family(const H5::Group& g, const FamilyRecord& f) {
   if (f.first_state.N() > 0) write_packing(h5::require_group(g, "start_state"), f.first_state);
 }
 
-void write_events(const H5::Group& g, const std::vector<EventRecord>& ev) {
+void write_events(const H5::Group& g, const std::vector<EventRecord>& ev, const std::vector<char>* with_state) {
   std::vector<std::string> kind, change;
   for (const EventRecord& e : ev) {
     kind.push_back(to_string(e.kind));
@@ -98,21 +99,118 @@ void write_events(const H5::Group& g, const std::vector<EventRecord>& ev) {
   icolumn("n_added", [](const EventRecord& e) { return static_cast<std::int64_t>(e.added.size()); });
   icolumn("n_removed", [](const EventRecord& e) { return static_cast<std::int64_t>(e.removed.size()); });
   icolumn("n_retyped", [](const EventRecord& e) { return static_cast<std::int64_t>(e.retyped.size()); });
+  auto stored = [&](std::size_t k) { return with_state == nullptr || (*with_state)[k] != 0; };
+  icolumn("has_state", [&](const EventRecord& e) { return stored(&e - ev.data()) ? 1 : 0; });
   const H5::Group states = h5::require_group(g, "states");
   for (std::size_t k = 0; k < ev.size(); ++k) {
+    if (!stored(k)) continue;
     const H5::Group sk = h5::require_group(states, std::to_string(k));
     write_packing(h5::require_group(sk, "before"), ev[k].before);
     write_packing(h5::require_group(sk, "after"), ev[k].after);
   }
 }
 
+EventKind event_kind_from_string(const std::string& s) {
+  for (EventKind k : {EventKind::contact_open, EventKind::contact_close, EventKind::type_change, EventKind::instability}) {
+    if (to_string(k) == s) return k;
+  }
+  throw std::runtime_error("unknown event kind '" + s + "'");
+}
+
 }  // namespace
 
+void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& families,
+                              std::vector<EventRecord>& events) {
+  families.clear();
+  events.clear();
+  const H5::Group fg = h5::open_group(root, "families");
+  for (int id = 0; h5::has_group(fg, std::to_string(id)); ++id) {
+    const H5::Group g = h5::open_group(fg, std::to_string(id));
+    FamilyRecord f;
+    f.id = id;
+    f.signature = h5::read_string_attribute(g, "signature");
+    f.klass = h5::read_string_attribute(g, "class");
+    f.curvature = h5::read_double_attribute(g, "curvature");
+    f.path = path_kind_from_string(h5::read_string_attribute(g, "path"));
+    f.start_event = static_cast<int>(h5::read_int64_attribute(g, "start_event"));
+    f.end_event = static_cast<int>(h5::read_int64_attribute(g, "end_event"));
+    f.G0 = h5::read_double_attribute(g, "G0");
+    f.eta = h5::read_double_attribute(g, "eta");
+    f.G0_err = h5::read_double_attribute(g, "G0_err");
+    f.eta_err = h5::read_double_attribute(g, "eta_err");
+    f.G0_na = h5::read_double_attribute(g, "G0_nonaffine");
+    f.eta_na = h5::read_double_attribute(g, "eta_nonaffine");
+    f.gamma_min = h5::read_double_attribute(g, "gamma_min");
+    f.gamma_max = h5::read_double_attribute(g, "gamma_max");
+    f.phi_min = h5::read_double_attribute(g, "phi_min");
+    f.phi_max = h5::read_double_attribute(g, "phi_max");
+    f.P_min = h5::read_double_attribute(g, "P_min");
+    f.P_max = h5::read_double_attribute(g, "P_max");
+    const H5::Group sg = h5::open_group(g, "samples");
+    const std::vector<std::string> names = {"gamma", "phi", "P", "U", "Sigma", "G", "G_affine", "G_nonaffine",
+                                            "G1", "G2", "G3", "dphi_dgamma_P", "curvature", "min_eigenvalue"};
+    std::vector<Eigen::VectorXd> col;
+    for (const std::string& n : names) col.push_back(h5::read_double_dataset(sg, n));
+    const auto contacts = h5::read_int64_dataset(sg, "contacts");
+    const auto rattlers = h5::read_int64_dataset(sg, "rattlers");
+    for (Eigen::Index k = 0; k < col[0].size(); ++k) {
+      Sample x;
+      double* fields[] = {&x.gamma, &x.phi, &x.P, &x.U, &x.Sigma, &x.G, &x.G_affine, &x.G_nonaffine,
+                          &x.G1, &x.G2, &x.G3, &x.dphi_dgamma_P, &x.curvature, &x.min_eigenvalue};
+      for (std::size_t c = 0; c < names.size(); ++c) {
+        if (col[c].size() != col[0].size()) throw std::runtime_error("samples of unequal length in " + h5::describe(sg));
+        *fields[c] = col[c][k];
+      }
+      x.contacts = static_cast<int>(contacts.at(k));
+      x.rattlers = static_cast<int>(rattlers.at(k));
+      f.samples.push_back(x);
+    }
+    if (h5::has_group(g, "start_state")) f.first_state = read_packing(h5::open_group(g, "start_state"));
+    families.push_back(std::move(f));
+  }
+  const H5::Group eg = h5::open_group(root, "events");
+  const auto kind = h5::read_string_dataset(eg, "kind");
+  const auto change = h5::read_string_dataset(eg, "change");
+  const std::vector<std::string> names = {"gamma", "phi", "P", "dU", "dSigma", "dG", "dphi",
+                                          "gamma_after", "phi_after", "P_after", "tau"};
+  std::vector<Eigen::VectorXd> col;
+  for (const std::string& n : names) col.push_back(h5::read_double_dataset(eg, n));
+  const auto before = h5::read_int64_dataset(eg, "family_before");
+  const auto after = h5::read_int64_dataset(eg, "family_after");
+  const H5::Group states = h5::open_group(eg, "states");
+  for (std::size_t k = 0; k < kind.size(); ++k) {
+    EventRecord e;
+    e.kind = event_kind_from_string(kind[k]);
+    e.point = change.at(k) == "point";
+    double* fields[] = {&e.gamma, &e.phi, &e.P, &e.dU, &e.dSigma, &e.dG, &e.dphi,
+                        &e.gamma_after, &e.phi_after, &e.P_after, &e.tau};
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (col[c].size() != static_cast<Eigen::Index>(kind.size())) {
+        throw std::runtime_error("event columns of unequal length in " + h5::describe(eg));
+      }
+      *fields[c] = col[c][static_cast<Eigen::Index>(k)];
+    }
+    e.family_before = static_cast<int>(before.at(k));
+    e.family_after = static_cast<int>(after.at(k));
+    if (!h5::has_group(states, std::to_string(k))) {
+      events.push_back(std::move(e));
+      continue;
+    }
+    const H5::Group sk = h5::open_group(states, std::to_string(k));
+    e.before = read_packing(h5::open_group(sk, "before"));
+    e.after = read_packing(h5::open_group(sk, "after"));
+    events.push_back(std::move(e));
+  }
+}
+
 void write_families_and_events(const H5::Group& root, const std::vector<FamilyRecord>& families,
-                               const std::vector<EventRecord>& events) {
+                               const std::vector<EventRecord>& events, const std::vector<char>* with_state) {
+  if (with_state != nullptr && with_state->size() != events.size()) {
+    throw std::invalid_argument("write_families_and_events: one state flag per event needed");
+  }
   const H5::Group fg = h5::require_group(root, "families");
   for (const FamilyRecord& f : families) write_family(h5::require_group(fg, std::to_string(f.id)), f);
-  write_events(h5::require_group(root, "events"), events);
+  write_events(h5::require_group(root, "events"), events, with_state);
 }
 
 void write_family_file(const std::string& path, const PathResult& result, const Provenance& prov) {

@@ -19,8 +19,18 @@ namespace phigamma {
 /// `eta_nonaffine`, the gamma / phi / P ranges and the packing at the family's start
 /// (`start_state`); event datasets `gamma_after`, `phi_after`, `P_after`, `tau`,
 /// `family_before`, `family_after`, `n_added`, `n_removed`, `n_retyped`.
+/// `with_state` (if given, one flag per event) limits the before / after packings to the flagged
+/// events (maps: the events of the jamming line), recorded in the int64 dataset `has_state`.
 void write_families_and_events(const H5::Group& root, const std::vector<FamilyRecord>& families,
-                               const std::vector<EventRecord>& events);
+                               const std::vector<EventRecord>& events,
+                               const std::vector<char>* with_state = nullptr);
+
+/// Read back what write_families_and_events wrote (used to resume interrupted maps). The
+/// networks of the families are not stored, only their signatures; added / removed / retyped
+/// terms of events are not restored (only their counts are stored). Throws std::runtime_error
+/// on a malformed group.
+void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& families,
+                              std::vector<EventRecord>& events);
 
 /// A complete family file (provenance on the root, written atomically), plus the root
 /// attributes `completed` (int64 0/1), `message`, `steps`, `rejected_steps`.
