@@ -30,6 +30,20 @@ phigamma_test(test_model_love_balance model/test_love_balance.cpp)
 add_subdirectory(minimize)
 add_subdirectory(protocols)
 add_subdirectory(mechanics)
+add_subdirectory(continuation)
+add_subdirectory(maps)
 if(PHIGAMMA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# Figure script apps/plot_map.py on synthetic maps. It needs the Debian python3 with h5py and
+# matplotlib (not a pyenv python3), hence the fixed search path; exit 77 = module missing = skip.
+find_program(PHIGAMMA_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(PHIGAMMA_SYSTEM_PYTHON)
+  add_test(NAME figures.plot_map
+           COMMAND ${PHIGAMMA_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_plot_map.py
+                   ${PROJECT_SOURCE_DIR}/apps/plot_map.py)
+  set_tests_properties(figures.plot_map PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS figures)
+else()
+  message(STATUS "figures.plot_map: no /usr/bin/python3, test not registered")
 endif()

@@ -11,6 +11,10 @@
 
 namespace phigamma {
 
+namespace {
+constexpr double kCloseSkin = 0.25;  // [sigma_s]
+}  // namespace
+
 std::string to_string(EventKind k) {
   switch (k) {
     case EventKind::contact_open: return "contact_open";
@@ -46,8 +50,11 @@ std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& 
       }
     }
   }
+  // Closing contacts: pairs within a skin of touching, so that a pair that comes into contact
+  // during a step is already watched at its start (a step moves particles by far less than
+  // the skin: max_step 1e-2 in gamma or phi moves them by ~1e-2 L).
   const auto& rattler = fam.floppy().rattler;
-  for (const Term& t : candidate_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false)) {
+  for (const Term& t : candidate_terms(p, find_pair_images(p, kCloseSkin, PairSearch::automatic), false, kCloseSkin)) {
     if (in_network.count(t.key) || rattler[t.key.A] || rattler[t.key.B]) continue;
     out.push_back({EventKind::contact_close, t.key, t.g.r - t.sigma, term_rates(t, tan).r, true});
   }

@@ -58,12 +58,13 @@ Observed stepped(const Packing& base, const FloppyParticles& floppy,
 
 StepDerivatives step_derivatives(const Packing& relaxed, int field, const StepOptions& opt) {
   StepDerivatives out;
-  const auto pairs = find_pair_images(relaxed, 0.25, PairSearch::automatic);
+  constexpr double skin = 0.25;  // watch pairs within this gap for the network margin
+  const auto pairs = find_pair_images(relaxed, skin, PairSearch::automatic);
   const auto terms = active_terms(relaxed, pairs, true);
   const FloppyParticles floppy = find_floppy_particles(relaxed, terms);
   const LinearResponse lr = linear_response(relaxed, terms, floppy);
   const double margin =
-      network_margin(relaxed, candidate_terms(relaxed, pairs, false), floppy, lr, field);
+      network_margin(relaxed, candidate_terms(relaxed, pairs, false, skin), floppy, lr, field);
   const Observed o0 = observe(relaxed, floppy);
   const Eigen::VectorXd& v = lr.nonaffine_velocity[field];
   // The first-order margin can overestimate the room where the packing is nearly unstable:

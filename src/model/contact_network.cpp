@@ -18,15 +18,51 @@ Network network_of(const std::vector<Term>& active) {
 }
 
 Network canonical_network(const Network& net, const Packing& p) {
-  Network out;
-  out.terms.reserve(net.terms.size());
-  for (TermState s : net.terms) {
-    // d = r_B - r_A + S(m) = w_B - w_A + S(m + o_B - o_A) with w_k = r_k - S(o_k).
+  // 1. Primary-cell gauge: d = r_B - r_A + S(m) = w_B - w_A + S(m + o_B - o_A), w_k = r_k - S(o_k).
+  std::vector<TermState> terms = net.terms;
+  for (TermState& s : terms) {
     const Eigen::Vector2i oA = p.box.cell_of(p.centre(s.key.A));
     const Eigen::Vector2i oB = p.box.cell_of(p.centre(s.key.B));
     s.key.shift.m1 += oB.x() - oA.x();
     s.key.shift.m2 += oB.y() - oA.y();
-    out.terms.push_back(s);
+  }
+  // 2. Spanning-forest gauge: re-wrap particles so that the shifts along a breadth-first tree of
+  // the contacts (from the lowest index of each connected cluster, edges in sorted order) vanish.
+  // Then the shifts no longer depend on where the centres sit relative to the cell edges (a
+  // particle drifting across an edge along a family changes the primary-cell shifts, not these);
+  // only ties between images of one pair with identical term types fall back to step 1.
+  std::sort(terms.begin(), terms.end());
+  const int N = p.N();
+  std::vector<std::vector<int>> incident(N);
+  for (int t = 0; t < static_cast<int>(terms.size()); ++t) {
+    if (terms[t].key.A == terms[t].key.B) continue;
+    incident[terms[t].key.A].push_back(t);
+    incident[terms[t].key.B].push_back(t);
+  }
+  std::vector<Eigen::Vector2i> o(N, Eigen::Vector2i::Zero());
+  std::vector<char> seen(N, 0);
+  for (int root = 0; root < N; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    std::vector<int> queue{root};
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const int u = queue[q];
+      for (int t : incident[u]) {
+        const TermKey& k = terms[t].key;
+        const int v = k.A == u ? k.B : k.A;
+        if (seen[v]) continue;
+        const Eigen::Vector2i m(k.shift.m1, k.shift.m2);
+        o[v] = k.A == u ? Eigen::Vector2i(o[u] - m) : Eigen::Vector2i(o[u] + m);
+        seen[v] = 1;
+        queue.push_back(v);
+      }
+    }
+  }
+  Network out;
+  out.terms = std::move(terms);
+  for (TermState& s : out.terms) {
+    s.key.shift.m1 += o[s.key.B].x() - o[s.key.A].x();
+    s.key.shift.m2 += o[s.key.B].y() - o[s.key.A].y();
   }
   std::sort(out.terms.begin(), out.terms.end());
   return out;

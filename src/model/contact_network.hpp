@@ -20,8 +20,10 @@ struct Network {
 /// The network of a list of active terms (as evaluated, automatic projection).
 Network network_of(const std::vector<Term>& active);
 
-/// Express the image shifts of a network in the gauge where every centre of p is wrapped into the
-/// primary cell of its box; networks of wrapped and unwrapped copies of a state then compare equal.
+/// Express the image shifts of a network in a canonical gauge: the shifts along a breadth-first
+/// spanning tree of the contacts vanish (ties broken in the gauge where every centre of p is in
+/// the primary cell). Networks of wrapped and unwrapped copies of a state, and of states of one
+/// family whose particles have crossed cell edges, then compare equal.
 Network canonical_network(const Network& net, const Packing& p);
 
 /// Canonical text form: terms sorted, "A>B:a:m" (focus a of B on the middle of A) or "A>B:a:e+/-"

@@ -49,12 +49,12 @@ Term evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, c
 
 namespace {
 
-/// Calls f(key) for every term key of the pair images whose centres are close enough to touch.
+/// Calls f(key) for every term key of the pair images whose centres are within reach + skin.
 template <class F>
-void for_each_term_key(const Packing& p, const std::vector<PairImage>& pairs, F&& f) {
+void for_each_term_key(const Packing& p, const std::vector<PairImage>& pairs, double skin, F&& f) {
   for (const PairImage& pi : pairs) {
     const LatticeShift t = pi.shift, mt{-t.m1, -t.m2};
-    const double reach = p.reach(pi.i) + p.reach(pi.j);
+    const double reach = p.reach(pi.i) + p.reach(pi.j) + skin;
     const Eigen::Vector2d d = p.centre(pi.j) - p.centre(pi.i) + p.box.shift(t.m1, t.m2);
     if (d.squaredNorm() >= reach * reach) continue;
     if (p.shape == Shape::disk) {
@@ -78,11 +78,11 @@ bool is_touching(const Packing& p, const std::vector<Eigen::Vector2d>& axes, con
 }  // namespace
 
 std::vector<Term> candidate_terms(const Packing& p, const std::vector<PairImage>& pairs,
-                                  bool hessian) {
+                                  bool hessian, double skin) {
   std::vector<Term> out;
   out.reserve(pairs.size() * 4);
   const auto axes = particle_axes(p);
-  for_each_term_key(p, pairs, [&](const TermKey& k, const Eigen::Vector2d&) {
+  for_each_term_key(p, pairs, skin, [&](const TermKey& k, const Eigen::Vector2d&) {
     out.push_back(evaluate_term(p, axes, k, Projection::automatic, 0, hessian));
   });
   return out;
@@ -91,7 +91,7 @@ std::vector<Term> candidate_terms(const Packing& p, const std::vector<PairImage>
 std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian) {
   std::vector<Term> out;
   const auto axes = particle_axes(p);
-  for_each_term_key(p, pairs, [&](const TermKey& k, const Eigen::Vector2d& d) {
+  for_each_term_key(p, pairs, 0.0, [&](const TermKey& k, const Eigen::Vector2d& d) {
     if (!is_touching(p, axes, k, d)) return;
     Term t = evaluate_term(p, axes, k, Projection::automatic, 0, hessian);
     // The full evaluation decides (same arithmetic up to round-off at r = sigma exactly).

@@ -50,10 +50,11 @@ struct Term {
   TermState state() const { return {key, g.interior, g.interior ? 0 : g.end}; }
 };
 
-/// Every term of every candidate pair image, with the automatic projection and its true distance,
-/// whether or not it is in contact (used to watch for contacts closing).
+/// Every term of the candidate pair images whose centres are within reach + skin, with the
+/// automatic projection and its true distance, whether or not it is in contact (used to watch
+/// for contacts closing; pass the skin the pairs were searched with).
 std::vector<Term> candidate_terms(const Packing& p, const std::vector<PairImage>& pairs,
-                                  bool hessian);
+                                  bool hessian, double skin = 0.0);
 /// The active terms (r < sigma_AB) of the candidate pair images: the true energy is their sum.
 std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian);
 /// The terms of a frozen network, each held in its projection state and continued past r = sigma
