@@ -55,6 +55,14 @@ class Engine {
   // --- states of the current family
   std::optional<Packing> solve_at(const Point& base, double tau);
   Point make_point(Packing p);
+  /// A state with its evaluation only (no tangent, no test functions), for samples.
+  Point light_point(Packing p, double tau) {
+    Point pt;
+    pt.tau = tau;
+    pt.e = m_fam->evaluate(p);
+    pt.p = std::move(p);
+    return pt;
+  }
   void set_family(const FrozenNetwork& fam) { m_fam.emplace(fam); }
   // --- records
   Sample sample(const Point& pt, const FrozenNetwork& fam);
@@ -636,7 +644,12 @@ PathResult Engine::run(const Packing& start) {
     h = std::min({no_grow > 0 ? h : h * 2.0, step_limit(cur), m_opt.max_step});
     if (no_grow > 0) --no_grow;
     double target = cur.tau + m_dir * h;
-    if (next_sample < samples.size() && m_dir * (target - samples[next_sample]) >= 0) target = samples[next_sample];
+    // With rattlers, every sample is a full step: a rattler is relaxed at each accepted state,
+    // and a long step would let it hop between pockets of its cage.
+    if (m_fam->floppy().n_rattlers > 0 && next_sample < samples.size() &&
+        m_dir * (target - samples[next_sample]) >= 0) {
+      target = samples[next_sample];
+    }
     if (m_dir * (target - m_opt.tau_end) >= 0) target = m_opt.tau_end;
     const std::optional<Packing> trial = solve_at(cur, target);
     if (!trial) {
@@ -744,12 +757,18 @@ PathResult Engine::run(const Packing& start) {
         h = m_opt.max_step;
         continue;
       }
-      cur = std::move(nxt);
-      m_family_states.emplace_back(cur.tau, cur.p);
-      while (next_sample < samples.size() && m_dir * (samples[next_sample] - cur.tau) <= 1e-14) {
-        if (std::abs(samples[next_sample] - cur.tau) <= 1e-14) record_sample(cur);
+      // Samples in (cur, nxt]: solved on the family from cur, without test functions (the step
+      // as a whole has been checked for events), so that dense samples cost one corrector each.
+      while (next_sample < samples.size() && m_dir * (samples[next_sample] - nxt.tau) <= 1e-14) {
+        if (std::abs(samples[next_sample] - nxt.tau) <= 1e-14) {
+          record_sample(nxt);
+        } else if (const auto sp = solve_at(cur, samples[next_sample])) {
+          record_sample(light_point(*sp, samples[next_sample]));
+        }
         ++next_sample;
       }
+      cur = std::move(nxt);
+      m_family_states.emplace_back(cur.tau, cur.p);
       continue;
     }
     // Locate every crossing; the earliest is the event, roots within simultaneous_tol join it.
@@ -775,7 +794,7 @@ PathResult Engine::run(const Packing& start) {
     }
     // Samples that fall before the event.
     while (next_sample < samples.size() && m_dir * (samples[next_sample] - ev.tau) < 0) {
-      if (const auto sp = solve_at(cur, samples[next_sample])) record_sample(make_point(*sp));
+      if (const auto sp = solve_at(cur, samples[next_sample])) record_sample(light_point(*sp, samples[next_sample]));
       ++next_sample;
     }
     end_family(ev, static_cast<int>(m_res.events.size()));

@@ -214,19 +214,25 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
   m.merged.completed = true;
   std::map<std::string, int> id_of;
   // Merge one path: families by signature, events renumbered.
-  auto merge = [&](const PathResult& path) -> std::vector<int> {
+  // Column families keep only their end samples and no start state: the grid values are in /P,
+  // and keeping every grid sample would make a 401 x 401 map file ~30 MB.
+  auto merge = [&](const PathResult& path, bool column) -> std::vector<int> {
     std::vector<int> map_id(path.families.size(), -1);
     const int event_offset = static_cast<int>(m.merged.events.size());
     for (std::size_t f = 0; f < path.families.size(); ++f) {
-      const FamilyRecord& rec = path.families[f];
+      FamilyRecord rec = path.families[f];
+      rec.sample_states.clear();
+      if (column) {
+        if (rec.samples.size() > 2) rec.samples.erase(rec.samples.begin() + 1, rec.samples.end() - 1);
+        rec.first_state = Packing{};
+      }
       auto it = id_of.find(rec.signature);
       if (it == id_of.end()) {
-        FamilyRecord copy = rec;
+        FamilyRecord copy = std::move(rec);
         copy.id = static_cast<int>(m.merged.families.size());
-        copy.sample_states.clear();
         if (copy.start_event >= 0) copy.start_event += event_offset;
         if (copy.end_event >= 0) copy.end_event += event_offset;
-        it = id_of.emplace(rec.signature, copy.id).first;
+        it = id_of.emplace(copy.signature, copy.id).first;
         m.merged.families.push_back(std::move(copy));
       } else {
         FamilyRecord& into = m.merged.families[it->second];
@@ -258,14 +264,14 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
     }
     return map_id;
   };
-  const std::vector<int> line_ids = merge(line.path);
+  const std::vector<int> line_ids = merge(line.path, false);
   for (int& f : line.family) f = f >= 0 ? line_ids[f] : -1;
   const int ng = static_cast<int>(gamma.size()), np = static_cast<int>(phi.size());
   m.P = Eigen::MatrixXd::Constant(ng, np, kNaN);
   m.family = decltype(m.family)::Constant(ng, np, -1);
   for (int k = 0; k < ng; ++k) {
     MapColumn& c = columns[k];
-    merge(c.path);
+    merge(c.path, true);
     for (int j = 0; j < np; ++j) {
       m.P(k, j) = c.P[j];
       if (c.signature[j].empty()) continue;
