@@ -45,6 +45,22 @@ TestKey key_of(const TestFunction& f) {
 /// Tolerance below which a test function counts as crossed (round-off of distances ~1e-15).
 double crossing_eps(const TestFunction& f) { return f.kind == EventKind::instability ? 1e-12 : 1e-14; }
 
+/// Force balance of the true energy (all contacts, not a frozen network), rattlers aside:
+/// max |force| <= 1e-9 of the largest contact force (+1e-13).
+bool balanced_state(const Packing& p, const std::vector<char>* rattler = nullptr) {
+  const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false);
+  if (terms.empty()) return false;
+  Eigen::VectorXd g = gradient(terms, p.n_dof());
+  for (int i = 0; rattler != nullptr && i < p.N(); ++i) {
+    if (!(*rattler)[i]) continue;
+    g[p.dof_x(i)] = g[p.dof_y(i)] = 0;
+    if (p.dof_theta(i) >= 0) g[p.dof_theta(i)] = 0;
+  }
+  double scale = 0;
+  for (const Term& t : terms) scale = std::max(scale, std::abs(t.dV));
+  return g.cwiseAbs().maxCoeff() <= 1e-9 * scale + 1e-13;
+}
+
 class Engine {
  public:
   Engine(const EngineOptions& opt) : m_opt(opt) {}
@@ -55,6 +71,7 @@ class Engine {
   // --- states of the current family
   std::optional<Packing> solve_at(const Point& base, double tau);
   Point make_point(Packing p);
+  bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
   /// A state with its evaluation only (no tangent, no test functions), for samples.
   Point light_point(Packing p, double tau) {
     Point pt;
@@ -596,7 +613,19 @@ PathResult Engine::run(const Packing& start) {
   {
     // Start from a force-balanced state of the true energy.
     const auto terms = active_terms(p0, find_pair_images(p0, 0.0, PairSearch::automatic), false);
-    if (terms.empty() || gradient(terms, p0.n_dof()).cwiseAbs().maxCoeff() > 1e-12) {
+    // Nearly balanced states (e.g. samples of another path) go to Newton on their own network
+    // first: FIRE at P ~ 1e-7 can drift off a marginal state into an unjammed one.
+    const bool unbalanced = terms.empty() || gradient(terms, p0.n_dof()).cwiseAbs().maxCoeff() > 1e-12;
+    bool polished = false;
+    if (unbalanced && !terms.empty()) {
+      Packing q = p0;
+      const FrozenNetwork f = FrozenNetwork::of_state(q);
+      if (f.correct(q, m_opt.kind, m_opt.P_target).converged && balanced_state(q)) {
+        p0 = q;
+        polished = true;
+      }
+    }
+    if (unbalanced && !polished) {
       const RelaxResult rr = relax(p0, m_opt.relax);
       if (!rr.converged || !rr.jammed) {
         m_res.message = rr.converged ? "the start state is not jammed" : "the start state does not relax";
@@ -759,12 +788,29 @@ PathResult Engine::run(const Packing& start) {
       }
       // Samples in (cur, nxt]: solved on the family from cur, without test functions (the step
       // as a whole has been checked for events), so that dense samples cost one corrector each.
-      while (next_sample < samples.size() && m_dir * (samples[next_sample] - nxt.tau) <= 1e-14) {
-        if (std::abs(samples[next_sample] - nxt.tau) <= 1e-14) {
-          record_sample(nxt);
-        } else if (const auto sp = solve_at(cur, samples[next_sample])) {
-          record_sample(light_point(*sp, samples[next_sample]));
+      // Each is checked against the true energy: a contact that closes and reopens inside the
+      // step shows up there, and the step is then retried shorter.
+      std::vector<Point> inside;
+      bool clean = true;
+      for (size_t k = next_sample; k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
+        if (std::abs(samples[k] - nxt.tau) <= 1e-14) break;
+        const auto sp = solve_at(cur, samples[k]);
+        if (!sp || !balanced(*sp)) {
+          clean = false;
+          break;
         }
+        inside.push_back(light_point(*sp, samples[k]));
+      }
+      if (!clean) {
+        ++m_res.rejected_steps;
+        h = 0.5 * std::abs(target - cur.tau);
+        no_grow = 4;
+        continue;
+      }
+      for (const Point& sp : inside) record_sample(sp);
+      next_sample += inside.size();
+      while (next_sample < samples.size() && m_dir * (samples[next_sample] - nxt.tau) <= 1e-14) {
+        record_sample(nxt);
         ++next_sample;
       }
       cur = std::move(nxt);
