@@ -272,7 +272,12 @@ double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
   gsl_error_handler_t* old = gsl_set_error_handler_off();
   gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   double root = tau_hi;
-  if (gsl_root_fsolver_set(s, &F, lo, hi) == GSL_SUCCESS) {
+  // Roots of value + eps (crossings are detected at -eps, so that a term exactly at its boundary
+  // counts on the valid side). If that is already <= 0 at the base, the event is at the base
+  // (a failed bracket used to return the far, invalid end of the step).
+  if (value(base.tau) <= 0) {
+    root = base.tau;
+  } else if (gsl_root_fsolver_set(s, &F, lo, hi) == GSL_SUCCESS) {
     for (int it = 0; it < 200; ++it) {
       if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
       root = gsl_root_fsolver_root(s);
@@ -295,6 +300,14 @@ double Engine::step_limit(const Point& pt) const {
   for (const TestFunction& f : pt.tests) {
     if (!f.has_rate || !(f.rate < 0) || f.value <= 0) continue;
     h = std::min(h, 1.5 * f.value / (-f.rate));
+  }
+  // The instability function has no rate: near a fold lambda_min^2 falls linearly, so extrapolate
+  // it from the previous accepted state and stay within half the distance to its zero (else a
+  // long step can jump over the fold onto the unstable branch).
+  const double lam = instability_value(pt);
+  if (std::isfinite(m_prev_lambda) && lam > 0 && m_prev_lambda > lam) {
+    const double dist = std::abs(pt.tau - m_prev_tau) * lam * lam / (m_prev_lambda * m_prev_lambda - lam * lam);
+    h = std::min(h, std::max(0.5 * dist, 1e-9));
   }
   return std::max(h, 10 * m_opt.min_step);
 }
@@ -381,7 +394,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   rec.P = at_lo.e.P;
   rec.family_before = m_res.families.back().id;
   const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma, G0 = linear_G(at_lo.p, *m_fam);
-  const Network old_network = canonical_network(m_fam->network(), at_lo.p);
+  const Network old_network = primary_cell_network(m_fam->network(), at_lo.p);
   end_family(at_lo, static_cast<int>(m_res.events.size()));
   // The cage closes between lo and hi (< locate_tol apart). At hi the rattler, relaxed to force
   // balance, presses on every wall of its cage (at lo it touches only the wall FIRE stopped at):
@@ -424,7 +437,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   rec.dSigma = np.e.Sigma - S0;
   rec.dG = linear_G(np.p, *m_fam) - G0;
   rec.dphi = rec.phi_after - rec.phi;
-  const NetworkDiff dd = diff(old_network, canonical_network(m_fam->network(), np.p));
+  const NetworkDiff dd = diff(old_network, primary_cell_network(m_fam->network(), np.p));
   rec.added = dd.added;
   rec.removed = dd.removed;
   rec.retyped = dd.retyped;
@@ -493,7 +506,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
   rec.P = ev.e.P;
   rec.family_before = m_res.families.back().id;
   const double U0 = ev.e.U, S0 = ev.e.Sigma, G0 = linear_G(ev.p, *m_fam);
-  const Network old_network = canonical_network(m_fam->network(), ev.p);
+  const Network old_network = primary_cell_network(m_fam->network(), ev.p);
   bool instability = false;
   for (const TestFunction& f : set) instability |= f.kind == EventKind::instability;
 
@@ -600,7 +613,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
   rec.dSigma = next.e.Sigma - S0;
   rec.dG = linear_G(next.p, *m_fam) - G0;
   rec.dphi = rec.phi_after - rec.phi;
-  const NetworkDiff dd = diff(old_network, canonical_network(m_fam->network(), next.p));
+  const NetworkDiff dd = diff(old_network, primary_cell_network(m_fam->network(), next.p));
   rec.added = dd.added;
   rec.removed = dd.removed;
   rec.retyped = dd.retyped;

@@ -23,6 +23,7 @@ struct StepState {
   std::vector<Term> terms;  ///< backbone
   FloppyParticles floppy;
   Network network;          ///< canonical backbone network
+  Network cell_network;     ///< the same in the primary-cell gauge (for diffs)
   Sample s;
 };
 
@@ -32,7 +33,8 @@ StepState observe(const Packing& p, bool moduli) {
   const auto all = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), true);
   st.floppy = find_floppy_particles(p, all);
   st.terms = backbone_terms(all, st.floppy);
-  st.network = canonical_network(network_of(st.terms), p);
+  st.cell_network = primary_cell_network(network_of(st.terms), p);
+  st.network = canonical_network(st.cell_network, p);
   Sample& s = st.s;
   s.gamma = p.box.gamma;
   s.phi = packing_fraction(p);
@@ -187,7 +189,7 @@ PathResult run_stepper(const Packing& start, const StepperOptions& opt) {
     if (nxt.network != cur.network) {
       const bool is_jump = std::abs(dU - smooth_dU) > opt.jump_tol * std::max(std::abs(cur.s.U), std::abs(nxt.s.U));
       EventRecord e;
-      const NetworkDiff d = diff(cur.network, nxt.network);
+      const NetworkDiff d = diff(cur.cell_network, nxt.cell_network);
       e.kind = kind_of(d);
       e.point = !is_jump;
       e.tau = path_parameter(nxt.p, opt.kind);

@@ -17,15 +17,23 @@ Network network_of(const std::vector<Term>& active) {
   return n;
 }
 
-Network canonical_network(const Network& net, const Packing& p) {
-  // 1. Primary-cell gauge: d = r_B - r_A + S(m) = w_B - w_A + S(m + o_B - o_A), w_k = r_k - S(o_k).
-  std::vector<TermState> terms = net.terms;
-  for (TermState& s : terms) {
+Network primary_cell_network(const Network& net, const Packing& p) {
+  // d = r_B - r_A + S(m) = w_B - w_A + S(m + o_B - o_A), w_k = r_k - S(o_k).
+  Network out;
+  out.terms = net.terms;
+  for (TermState& s : out.terms) {
     const Eigen::Vector2i oA = p.box.cell_of(p.centre(s.key.A));
     const Eigen::Vector2i oB = p.box.cell_of(p.centre(s.key.B));
     s.key.shift.m1 += oB.x() - oA.x();
     s.key.shift.m2 += oB.y() - oA.y();
   }
+  std::sort(out.terms.begin(), out.terms.end());
+  return out;
+}
+
+Network canonical_network(const Network& net, const Packing& p) {
+  // 1. Primary-cell gauge.
+  std::vector<TermState> terms = primary_cell_network(net, p).terms;
   // 2. Spanning-forest gauge: re-wrap particles so that the shifts along a breadth-first tree of
   // the contacts (from the lowest index of each connected cluster, edges in sorted order) vanish.
   // Then the shifts no longer depend on where the centres sit relative to the cell edges (a

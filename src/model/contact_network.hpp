@@ -20,6 +20,10 @@ struct Network {
 /// The network of a list of active terms (as evaluated, automatic projection).
 Network network_of(const std::vector<Term>& active);
 
+/// Express the image shifts in the gauge where every centre of p is wrapped into the primary cell:
+/// the gauge for comparing two networks term by term (diff()) at one state or at nearby states.
+Network primary_cell_network(const Network& net, const Packing& p);
+
 /// Express the image shifts of a network in a canonical gauge: the shifts along a breadth-first
 /// spanning tree of the contacts vanish (ties broken in the gauge where every centre of p is in
 /// the primary cell). Networks of wrapped and unwrapped copies of a state, and of states of one
@@ -60,6 +64,9 @@ struct NetworkDiff {
   std::vector<TermState> retyped;         ///< same key, other projection state (state after)
   bool empty() const { return added.empty() && removed.empty() && retyped.empty(); }
 };
+/// Terms of `after` not in `before` and vice versa; compare networks in one gauge
+/// (primary_cell_network of the same or nearby states), not canonical_network(), whose tree
+/// gauge changes with the network.
 NetworkDiff diff(const Network& before, const Network& after);
 
 }  // namespace phigamma

@@ -8,3 +8,8 @@ target_include_directories(bench_core PRIVATE ${PHIGAMMA_TESTS_DIR})
 add_executable(bench_g_scaling g_scaling.cpp)
 target_link_libraries(bench_g_scaling PRIVATE phigamma::core)
 target_include_directories(bench_g_scaling PRIVATE ${PHIGAMMA_TESTS_DIR})
+
+# Issue 4, acceptance 7 (informative): continuation steps/s and cost per event for N = 6, 16, 64, and
+# the exact engine against the paper-style stepper along the same N = 6 paths.
+add_executable(bench_continuation bench_continuation.cpp)
+target_link_libraries(bench_continuation PRIVATE phigamma::core)

@@ -239,8 +239,9 @@ TEST(CanonicalNetwork, InvariantUnderLatticeShiftsOfParticles) {
         EXPECT_TRUE(diff(a, b).empty());
         // The raw networks do differ (so the test is not trivial) unless no shift touched a contact.
         n_cases += !(network_of_state(shifted) == network_of_state(wrapped));
-        // The canonical network of a wrapped state is its own network.
-        EXPECT_EQ(a, network_of_state(wrapped));
+        // Canonicalisation is idempotent, and keeps the terms (only their shifts change).
+        EXPECT_EQ(canonical_network(a, wrapped), a);
+        EXPECT_EQ(a.terms.size(), network_of_state(wrapped).terms.size());
         // Canonicalisation keeps the terms sorted and unique.
         EXPECT_TRUE(std::is_sorted(b.terms.begin(), b.terms.end()));
         EXPECT_EQ(std::adjacent_find(b.terms.begin(), b.terms.end()), b.terms.end());

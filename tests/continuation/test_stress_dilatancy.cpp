@@ -1,0 +1,118 @@
+// Tests of src/continuation/stress_dilatancy.cpp through the engine's samples (issue 4, acceptance 1
+// and 5): G1 + G2 + G3 = G (paper Eq. 7) and the stress-dilatancy relation (paper Eqs. 5-6) along
+// fixed-pressure paths of N = 6 and 16 packings; more seeds are in test_stress_dilatancy_slow.cpp.
+#include <gtest/gtest.h>
+
+#include "continuation/open_issues.hpp"
+
+#include <ostream>
+
+#include "continuation/continuation_checks.hpp"
+
+namespace phigamma {
+namespace {
+
+struct Case {
+  int N;
+  double R;
+  double P;
+  std::vector<std::uint64_t> seeds;
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << test::case_label(c.N, c.R, c.P); }
+
+std::string label_of(const ::testing::TestParamInfo<Case>& info) {
+  return test::case_label(info.param.N, info.param.R, info.param.P);
+}
+
+// ---- Acceptance 1: G1 + G2 + G3 = G (Hessian linear response) to 1e-4 at every sample.
+
+class Decomposition : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Decomposition, TermsSumToTheLinearResponseG) {
+  PHIGAMMA_SKIP_IF_OPEN();
+  const Case& c = GetParam();
+  test::SeedTally tally;
+  test::DecompositionStats st;
+  for (std::uint64_t seed : c.seeds) {
+    const test::PathCase pc{c.N, c.R, c.P, seed};
+    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
+    ASSERT_TRUE(j.converged) << j.message;
+    const PathResult r = follow_path(
+        j.packing, test::path_options(PathKind::pressure, c.P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::decomposition));
+    tally.add(r, test::seed_label(pc));
+    if (!r.completed) continue;
+    test::check_decomposition(r, test::seed_label(pc), st);
+  }
+  tally.expect_most(test::case_label(c.N, c.R, c.P));
+  std::printf("[ measured ] decomposition %s: %d samples (+%d at folds), max |G1+G2+G3-G| / scale %.2e, "
+              "/ |G| %.2e, min G3 / scale %.1e\n",
+              test::case_label(c.N, c.R, c.P).c_str(), st.samples, st.at_folds, st.max_rel, st.max_rel_G,
+              st.min_G3_over_scale);
+  EXPECT_GT(st.samples, 0);
+}
+
+std::vector<Case> decomposition_cases() {
+  std::vector<Case> out;
+  for (double R : {1.0, 1.5, 2.0})
+    for (double P : {1e-6, 1e-3}) out.push_back({6, R, P, {1, 2, 3}});
+  // N = 16 seeds whose 0.02 of path has no slow jump change (see test_stress_dilatancy_slow.cpp).
+  out.push_back({16, 1.5, 1e-6, {1, 3}});
+  out.push_back({16, 1.5, 1e-4, {1, 3}});
+  out.push_back({16, 1.5, 1e-3, {1, 3}});
+  out.push_back({16, 2.0, 1e-6, {6}});
+  out.push_back({16, 2.0, 1e-4, {1, 6}});
+  out.push_back({16, 2.0, 1e-3, {1, 3}});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Acceptance1, Decomposition, ::testing::ValuesIn(decomposition_cases()), label_of);
+
+// ---- Acceptance 5: Sigma / P = -(1/phi)(dphi/dgamma)_P at P_t = 1e-7 to 1e-3 relative, and the
+// exact Eq. (6) at finite pressure.
+
+class Dilatancy : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Dilatancy, StressRatioEqualsDilatancy) {
+  PHIGAMMA_SKIP_IF_OPEN();
+  const Case& c = GetParam();
+  const bool low = c.P <= 1e-7;
+  const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
+  const double h = 1e-4;
+  test::SeedTally tally;
+  test::DilatancyStats st;
+  for (std::uint64_t seed : c.seeds) {
+    const test::PathCase pc{c.N, c.R, c.P, seed};
+    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
+    ASSERT_TRUE(j.converged) << j.message;
+    const PathResult r =
+        follow_path(j.packing, test::path_options(PathKind::pressure, c.P, 0.02,
+                                                  test::dilatancy_stencil_points(centres, h), SampleDetail::moduli));
+    tally.add(r, test::seed_label(pc));
+    if (!r.completed) continue;
+    test::check_dilatancy(r, c.P, centres, h, low, test::seed_label(pc), st);
+  }
+  tally.expect_most(test::case_label(c.N, c.R, c.P));
+  std::printf("[ measured ] dilatancy %s: %d samples max rel %.1e (+%d in short families: max deviation %.1e, "
+              "max deviation * extent / P %.2f) | %d stencils (%d split) max rel path %.1e exact Eq. (6) %.1e\n",
+              test::case_label(c.N, c.R, c.P).c_str(), st.samples, st.max_rel_lr, st.samples_short,
+              st.max_dev_short, st.max_c_short, st.stencils, st.stencils_split, st.max_rel_fd, st.max_rel_exact);
+  // Most stencils must fall inside one family, or the path differences test nothing; at low
+  // pressure some samples must be in long families.
+  EXPECT_GT(st.stencils, st.stencils_split);
+  if (low) EXPECT_GE(st.samples, 10);
+}
+
+std::vector<Case> dilatancy_cases() {
+  std::vector<Case> out;
+  for (double R : {1.0, 1.5, 2.0}) out.push_back({6, R, 1e-7, {1, 2, 3}});
+  out.push_back({16, 1.5, 1e-7, {1}});
+  out.push_back({16, 2.0, 1e-7, {4}});
+  for (double R : {1.0, 2.0}) out.push_back({6, R, 1e-4, {1, 2}});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Acceptance5, Dilatancy, ::testing::ValuesIn(dilatancy_cases()), label_of);
+
+}  // namespace
+}  // namespace phigamma
