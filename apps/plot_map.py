@@ -437,9 +437,16 @@ def draw_map(ax, cax, m, decades=6.0):
             if cls in seen:
                 handles.append(Line2D([], [], label=names[cls], **FAMILY_STYLES[cls]))
     changes = set()
+    # Map files store packings only for the events of the jamming line: those get the big markers;
+    # the many events of the compression columns are drawn as small dots (same colours).
+    line_only = any(ev["before"] is not None for ev in m["events"])
     for ev in m["events"]:
         style = EVENT_MARKERS.get(ev["change"])
         if style is None or not (np.isfinite(ev["gamma"]) and np.isfinite(ev["phi"])):
+            continue
+        if line_only and ev["before"] is None:
+            ax.plot(ev["gamma"], ev["phi"], ".", ms=1.5, color=style.get("mfc", style.get("color", "k")),
+                    alpha=0.6, zorder=3)
             continue
         changes.add(ev["change"])
         after = (ev["gamma_after"], ev["phi_after"])
