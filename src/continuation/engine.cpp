@@ -90,6 +90,10 @@ class Engine {
   void begin_family(const Point& pt, int start_event);
   void end_family(const Point& pt, int end_event);
   double linear_G(const Packing& p, const FrozenNetwork& fam);
+  /// Complete an event record with the state after it (in the current family) and the changes
+  /// from the state before (U0, S0, G0, old_network), and append it.
+  void push_event(EventRecord rec, const Point& after, double U0, double S0, double G0,
+                  const Network& old_network);
   // --- events
   double locate(const Point& base, const TestFunction& f, double tau_hi);
   bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
@@ -200,18 +204,9 @@ void Engine::end_family(const Point& pt, int end_event) {
   }
   m_family_states.emplace_back(pt.tau, pt.p);
   // Ranges over the samples and the end states.
-  f.gamma_min = f.phi_min = f.P_min = std::numeric_limits<double>::infinity();
-  f.gamma_max = f.phi_max = f.P_max = -std::numeric_limits<double>::infinity();
-  auto extend = [&](double g, double phi, double P) {
-    f.gamma_min = std::min(f.gamma_min, g);
-    f.gamma_max = std::max(f.gamma_max, g);
-    f.phi_min = std::min(f.phi_min, phi);
-    f.phi_max = std::max(f.phi_max, phi);
-    f.P_min = std::min(f.P_min, P);
-    f.P_max = std::max(f.P_max, P);
-  };
-  for (const Sample& s : f.samples) extend(s.gamma, s.phi, s.P);
-  for (const auto& [tau, p] : m_family_states) extend(p.box.gamma, packing_fraction(p), m_fam->evaluate(p).P);
+  f.reset_ranges();
+  for (const Sample& x : f.samples) f.extend_ranges(x.gamma, x.phi, x.P);
+  for (const auto& [tau, p] : m_family_states) f.extend_ranges(p.box.gamma, packing_fraction(p), m_fam->evaluate(p).P);
   // Curvature of phi_P(gamma) near the middle of the family.
   f.curvature = kNaN;
   if (m_opt.family_curvature) {
@@ -429,22 +424,27 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     np = make_point(after);
     rec.point = false;
   }
-  rec.after = np.p;
-  rec.gamma_after = np.p.box.gamma;
-  rec.phi_after = packing_fraction(np.p);
-  rec.P_after = np.e.P;
-  rec.dU = np.e.U - U0;
-  rec.dSigma = np.e.Sigma - S0;
-  rec.dG = linear_G(np.p, *m_fam) - G0;
+  push_event(std::move(rec), np, U0, S0, G0, old_network);
+  cur = std::move(np);
+  begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
+  return true;
+}
+
+void Engine::push_event(EventRecord rec, const Point& after, double U0, double S0, double G0,
+                        const Network& old_network) {
+  rec.after = after.p;
+  rec.gamma_after = after.p.box.gamma;
+  rec.phi_after = packing_fraction(after.p);
+  rec.P_after = after.e.P;
+  rec.dU = after.e.U - U0;
+  rec.dSigma = after.e.Sigma - S0;
+  rec.dG = linear_G(after.p, *m_fam) - G0;
   rec.dphi = rec.phi_after - rec.phi;
-  const NetworkDiff dd = diff(old_network, primary_cell_network(m_fam->network(), np.p));
+  const NetworkDiff dd = diff(old_network, primary_cell_network(m_fam->network(), after.p));
   rec.added = dd.added;
   rec.removed = dd.removed;
   rec.retyped = dd.retyped;
   m_res.events.push_back(std::move(rec));
-  cur = std::move(np);
-  begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
-  return true;
 }
 
 bool Engine::relax_after_jump(Packing& past) {
@@ -605,19 +605,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
     next = make_point(past);
     rec.point = false;
   }
-  rec.after = next.p;
-  rec.gamma_after = next.p.box.gamma;
-  rec.phi_after = packing_fraction(next.p);
-  rec.P_after = next.e.P;
-  rec.dU = next.e.U - U0;
-  rec.dSigma = next.e.Sigma - S0;
-  rec.dG = linear_G(next.p, *m_fam) - G0;
-  rec.dphi = rec.phi_after - rec.phi;
-  const NetworkDiff dd = diff(old_network, primary_cell_network(m_fam->network(), next.p));
-  rec.added = dd.added;
-  rec.removed = dd.removed;
-  rec.retyped = dd.retyped;
-  m_res.events.push_back(std::move(rec));
+  push_event(std::move(rec), next, U0, S0, G0, old_network);
   return true;
 }
 

@@ -1,6 +1,8 @@
 // What the continuation engine records: samples, families and events (FORMATS.md "Family file").
 #pragma once
 
+#include <algorithm>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -41,8 +43,29 @@ struct FamilyRecord {
   /// pressure, i.e. gamma paths), with standard errors; NaN otherwise.
   double G0 = 0, eta = 0, G0_err = 0, eta_err = 0;
   double G0_na = 0, eta_na = 0;
+  /// Empty ranges (+inf / -inf), then widened to cover (gamma, phi, P) or another family's ranges.
+  void reset_ranges() {
+    gamma_min = phi_min = P_min = std::numeric_limits<double>::infinity();
+    gamma_max = phi_max = P_max = -std::numeric_limits<double>::infinity();
+  }
+  void extend_ranges(double gamma, double phi, double P) {
+    extend_ranges(gamma, gamma, phi, phi, P, P);
+  }
+  void extend_ranges(const FamilyRecord& o) {
+    extend_ranges(o.gamma_min, o.gamma_max, o.phi_min, o.phi_max, o.P_min, o.P_max);
+  }
   Packing first_state;  ///< state at the start of the family
   std::vector<Packing> sample_states;  ///< with EngineOptions::keep_sample_states: one per sample
+
+ private:
+  void extend_ranges(double g0, double g1, double f0, double f1, double p0, double p1) {
+    gamma_min = std::min(gamma_min, g0);
+    gamma_max = std::max(gamma_max, g1);
+    phi_min = std::min(phi_min, f0);
+    phi_max = std::max(phi_max, f1);
+    P_min = std::min(P_min, p0);
+    P_max = std::max(P_max, p1);
+  }
 };
 
 /// A change of the contact network (or an instability) along a path.

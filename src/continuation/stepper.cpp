@@ -138,16 +138,8 @@ PathResult run_stepper(const Packing& start, const StepperOptions& opt) {
   auto close_family = [&](int end_event) {
     FamilyRecord& f = res.families.back();
     f.end_event = end_event;
-    f.gamma_min = f.phi_min = f.P_min = std::numeric_limits<double>::infinity();
-    f.gamma_max = f.phi_max = f.P_max = -std::numeric_limits<double>::infinity();
-    for (const Sample& s : f.samples) {
-      f.gamma_min = std::min(f.gamma_min, s.gamma);
-      f.gamma_max = std::max(f.gamma_max, s.gamma);
-      f.phi_min = std::min(f.phi_min, s.phi);
-      f.phi_max = std::max(f.phi_max, s.phi);
-      f.P_min = std::min(f.P_min, s.P);
-      f.P_max = std::max(f.P_max, s.P);
-    }
+    f.reset_ranges();
+    for (const Sample& x : f.samples) f.extend_ranges(x.gamma, x.phi, x.P);
     // Curvature of phi_P(gamma) from the second difference of three samples around the middle.
     const auto& s = f.samples;
     if (opt.kind == PathKind::pressure && s.size() >= 3) {

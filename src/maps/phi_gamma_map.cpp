@@ -237,12 +237,7 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
       } else {
         FamilyRecord& into = m.merged.families[it->second];
         into.samples.insert(into.samples.end(), rec.samples.begin(), rec.samples.end());
-        into.gamma_min = std::min(into.gamma_min, rec.gamma_min);
-        into.gamma_max = std::max(into.gamma_max, rec.gamma_max);
-        into.phi_min = std::min(into.phi_min, rec.phi_min);
-        into.phi_max = std::max(into.phi_max, rec.phi_max);
-        into.P_min = std::min(into.P_min, rec.P_min);
-        into.P_max = std::max(into.P_max, rec.P_max);
+        into.extend_ranges(rec);
         // The class comes from the fixed-P curvature, known for families of the jamming line.
         if (!std::isfinite(into.curvature) && std::isfinite(rec.curvature)) {
           into.curvature = rec.curvature;
@@ -283,9 +278,8 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
         f.signature = c.signature[j];
         f.curvature = kNaN;
         f.G0 = f.eta = f.G0_err = f.eta_err = f.G0_na = f.eta_na = kNaN;
-        f.gamma_min = f.gamma_max = gamma[k];
-        f.phi_min = f.phi_max = phi[j];
-        f.P_min = f.P_max = c.P[j];
+        f.reset_ranges();
+        f.extend_ranges(gamma[k], phi[j], c.P[j]);
         it = id_of.emplace(f.signature, f.id).first;
         m.merged.families.push_back(std::move(f));
       }
