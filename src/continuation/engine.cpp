@@ -63,13 +63,33 @@ bool balanced_state(const Packing& p, const std::vector<char>* rattler = nullptr
 
 class Engine {
  public:
+  /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
+  /// over the largest contact force, and for pressure paths also |P - P_t| / P_t.
+  double true_imbalance(const Packing& p, const std::vector<char>& rattler) const {
+    const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false);
+    if (terms.empty()) return std::numeric_limits<double>::infinity();
+    Eigen::VectorXd g = gradient(terms, p.n_dof());
+    for (int i = 0; i < p.N(); ++i) {
+      if (!rattler[i]) continue;
+      g[p.dof_x(i)] = g[p.dof_y(i)] = 0;
+      if (p.dof_theta(i) >= 0) g[p.dof_theta(i)] = 0;
+    }
+    double scale = 0;
+    for (const Term& t : terms) scale = std::max(scale, std::abs(t.dV));
+    double out = g.cwiseAbs().maxCoeff() / scale;
+    if (m_opt.kind == PathKind::pressure) out = std::max(out, std::abs(pressure(terms, p.box) - m_opt.P_target) / m_opt.P_target);
+    return out;
+  }
+
   Engine(const EngineOptions& opt) : m_opt(opt) {}
 
   PathResult run(const Packing& start);
 
  private:
   // --- states of the current family
-  std::optional<Packing> solve_at(const Point& base, double tau);
+  /// The state of the family at tau, predicted from base and corrected; `correction` (if given)
+  /// receives max |q - q_predicted|.
+  std::optional<Packing> solve_at(const Point& base, double tau, double* correction = nullptr);
   Point make_point(Packing p);
   bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
   /// A state with its evaluation only (no tangent, no test functions), for samples.
@@ -96,6 +116,7 @@ class Engine {
                   const Network& old_network);
   // --- events
   double locate(const Point& base, const TestFunction& f, double tau_hi);
+  Point locate_fold(const Point& cur, double tau_fail);
   bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
   bool relax_rattlers(Point& pt);
   bool relax_after_jump(Packing& past);
@@ -118,7 +139,7 @@ class Engine {
   double m_prev_tau = 0;
 };
 
-std::optional<Packing> Engine::solve_at(const Point& base, double tau) {
+std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* correction) {
   Packing p = base.p;
   FrozenNetwork::predict(p, m_opt.kind, base.t, tau - base.tau);
   if (m_opt.kind == PathKind::gamma) {
@@ -126,9 +147,11 @@ std::optional<Packing> Engine::solve_at(const Point& base, double tau) {
   } else {
     p.box.gamma = tau;
   }
+  const Eigen::VectorXd predicted = p.q;
   const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
   m_res.corrector_iterations += c.iterations;
   if (!c.converged) return std::nullopt;
+  if (correction) *correction = (p.q - predicted).cwiseAbs().maxCoeff();
   return p;
 }
 
@@ -242,50 +265,128 @@ void Engine::end_family(const Point& pt, int end_event) {
   m_family_states.clear();
 }
 
-struct RootContext {
-  Engine* engine;
-  std::function<double(double)> f;
-};
+double gsl_trampoline(double x, void* params) {
+  return (*static_cast<const std::function<double(double)>*>(params))(x);
+}
 
-double gsl_trampoline(double x, void* params) { return static_cast<RootContext*>(params)->f(x); }
+/// Brent's method on [a, b] (f(a), f(b) of opposite signs) to tolerance tol; returns the final
+/// bracket, or nothing if GSL refuses it.
+std::optional<std::pair<double, double>> brent_bracket(const std::function<double(double)>& f, double a, double b,
+                                                       double tol) {
+  gsl_function F{&gsl_trampoline, const_cast<std::function<double(double)>*>(&f)};
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  std::optional<std::pair<double, double>> out;
+  double lo = std::min(a, b), hi = std::max(a, b);
+  if (gsl_root_fsolver_set(s, &F, lo, hi) == GSL_SUCCESS) {
+    for (int it = 0; it < 200; ++it) {
+      if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
+      lo = gsl_root_fsolver_x_lower(s);
+      hi = gsl_root_fsolver_x_upper(s);
+      if (gsl_root_test_interval(lo, hi, tol, 0) == GSL_SUCCESS) break;
+    }
+    out.emplace(lo, hi);
+  }
+  gsl_root_fsolver_free(s);
+  gsl_set_error_handler(old);
+  return out;
+}
 
 double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
   const TestKey key = key_of(f);
   const double eps = crossing_eps(f);
+  // Every evaluated parameter with a positive value: the valid side for the second stage.
+  std::vector<double> positive;
+  std::map<double, double> rates;  // d value / d tau at the evaluated parameters
+  // Trial states are predicted from the valid state closest to the root found so far: near a
+  // singular point (all contacts opening at unjamming, a fold) a predictor from the far base
+  // leaves the corrector's basin and a failure there would pass for the end of the family.
+  Point near = base;
   auto value = [&](double tau) {
-    const std::optional<Packing> p = solve_at(base, tau);
+    std::optional<Packing> p = solve_at(near, tau);
     if (!p) return -1.0;  // no converged state of the family: beyond its end
-    const Point pt = make_point(*p);
+    Point pt = make_point(std::move(*p));
+    pt.tau = tau;
     for (const TestFunction& g : pt.tests) {
-      if (key_of(g) == key) return g.value + eps;
+      if (key_of(g) != key) continue;
+      const double v = g.value;
+      if (g.has_rate) rates[tau] = g.rate;
+      if (v > 0) {
+        positive.push_back(tau);
+        if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
+      }
+      return v;
     }
     return std::numeric_limits<double>::infinity();
   };
-  double lo = std::min(base.tau, tau_hi), hi = std::max(base.tau, tau_hi);
-  RootContext ctx{this, value};
-  gsl_function F{&gsl_trampoline, &ctx};
-  gsl_error_handler_t* old = gsl_set_error_handler_off();
-  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  double root = tau_hi;
-  // Roots of value + eps (crossings are detected at -eps, so that a term exactly at its boundary
-  // counts on the valid side). If that is already <= 0 at the base, the event is at the base
-  // (a failed bracket used to return the far, invalid end of the step).
-  if (value(base.tau) <= 0) {
-    root = base.tau;
-  } else if (gsl_root_fsolver_set(s, &F, lo, hi) == GSL_SUCCESS) {
-    for (int it = 0; it < 200; ++it) {
-      if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
-      root = gsl_root_fsolver_root(s);
-      lo = gsl_root_fsolver_x_lower(s);
-      hi = gsl_root_fsolver_x_upper(s);
-      if (gsl_root_test_interval(lo, hi, m_opt.locate_tol, 0) == GSL_SUCCESS) break;
-    }
-    // Return the valid side of the bracket: the family still holds there.
-    root = m_dir > 0 ? lo : hi;
+  // Crossings are detected at -eps, so that a term at its boundary within round-off counts on the
+  // valid side. Stage 1 brackets the root of value + eps, which is a sign change on the step even
+  // when the value starts at -eps < value <= 0 (a term just added at a point change); if value + eps
+  // is already <= 0 at the base, the event is at the base. Stage 2 moves to the root of the value
+  // itself (the physical event): stage 1 alone put slowly moving terms eps / rate past it.
+  if (value(base.tau) + eps <= 0) return base.tau;
+  const auto b1 = brent_bracket([&](double t) { return value(t) + eps; }, base.tau, tau_hi, m_opt.locate_tol);
+  if (!b1) return base.tau;
+  double valid = m_dir > 0 ? b1->first : b1->second;  // the family still holds there
+  // The bracket is locate_tol wide, so a fast term can still be rate * locate_tol from its
+  // root there, which a fresh force evaluation sees: one Newton step in tau onto the root, kept
+  // if the value there is zero within round-off.
+  auto onto_root = [&](double tau) {
+    const double v = value(tau);
+    const auto r = rates.find(tau);
+    if (!(v > 0) || r == rates.end() || !(m_dir * r->second < 0)) return tau;
+    const double t2 = tau + v / std::abs(r->second) * m_dir;
+    const double v2 = value(t2);
+    return v2 > -eps && v2 < v ? t2 : tau;
+  };
+  if (value(valid) > 0) return onto_root(valid);
+  // The value root lies before `valid`: bracket it from the closest positive evaluation before.
+  double from = kNaN;
+  for (double t : positive) {
+    if (m_dir * (valid - t) > 0 && (!std::isfinite(from) || m_dir * (t - from) > 0)) from = t;
   }
-  gsl_root_fsolver_free(s);
-  gsl_set_error_handler(old);
-  return root;
+  if (!std::isfinite(from)) return valid;
+  const auto b2 = brent_bracket(value, from, valid, m_opt.locate_tol);
+  if (b2) valid = m_dir > 0 ? b2->first : b2->second;
+  return onto_root(valid);
+}
+
+Point Engine::locate_fold(const Point& cur, double tau_fail) {
+  // Bisection between the last accepted state and a parameter past the fold on "the corrector
+  // holds the family there on its stable branch": converged with 0 < lambda_min <= lambda_min of
+  // the last good state. Past a fold (saddle-node) there is no state nearby; a solution far away
+  // or on the unstable branch fails the eigenvalue test. Each trial is predicted from the latest
+  // good state, whose tangent stays accurate as the fold is approached (it diverges only as
+  // 1/lambda_min).
+  Point lo = cur;
+  auto valid = [&](double tau) -> std::optional<Point> {
+    const std::optional<Packing> p = solve_at(lo, tau);
+    if (!p) return std::nullopt;
+    Point pm = make_point(*p);
+    pm.tau = tau;
+    const double lam = instability_value(pm);
+    if (!(lam > 0 && lam <= instability_value(lo) * (1 + 1e-6))) return std::nullopt;
+    return pm;
+  };
+  // The failed step may have been refused short of the fold (a large correction): move on by
+  // doubling steps until no state of the family is found.
+  double hi = tau_fail;
+  for (int k = 0; k < 60; ++k) {
+    std::optional<Point> v = valid(hi);
+    if (!v) break;
+    const double step = hi - lo.tau;
+    lo = std::move(*v);
+    hi = lo.tau + 2 * step;
+  }
+  while (std::abs(hi - lo.tau) > m_opt.locate_tol) {
+    const double mid = 0.5 * (lo.tau + hi);
+    if (std::optional<Point> v = valid(mid)) {
+      lo = std::move(*v);
+    } else {
+      hi = mid;
+    }
+  }
+  return lo;
 }
 
 double Engine::step_limit(const Point& pt) const {
@@ -498,7 +599,16 @@ bool Engine::relax_after_jump(Packing& past) {
 
 bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next) {
   EventRecord rec;
+  // The kind is that of the earliest root, except that a term event simultaneous with an
+  // instability names it (at unjamming on a fixed-phi path every contact opens where lambda_min
+  // touches zero).
   rec.kind = set.front().kind;
+  for (const TestFunction& f : set) {
+    if (f.kind != EventKind::instability) {
+      rec.kind = f.kind;
+      break;
+    }
+  }
   rec.tau = ev.tau;
   rec.before = ev.p;
   rec.gamma = ev.p.box.gamma;
@@ -570,7 +680,14 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
 
   if (point) {
     set_family(*fam2);
-    next = make_point(ev.p);
+    // Terms that joined the event within simultaneous_tol carry overlaps up to rate * 1e-10:
+    // polish the state on the new network (a move of that order) so that it is force balanced
+    // and on the path constraint (P = P_t) again - unless that pushes a removed term back into
+    // overlap (then the event state itself is the better one).
+    Packing polished = ev.p;
+    const bool ok = m_fam->correct(polished, m_opt.kind, m_opt.P_target).converged &&
+                    true_imbalance(polished, m_fam->floppy().rattler) < true_imbalance(ev.p, m_fam->floppy().rattler);
+    next = make_point(ok ? polished : ev.p);
     rec.point = true;
   } else {
     // Jump change: just past the event the old family no longer exists (or is unstable); relax
@@ -681,7 +798,15 @@ PathResult Engine::run(const Packing& start) {
       target = samples[next_sample];
     }
     if (m_dir * (target - m_opt.tau_end) >= 0) target = m_opt.tau_end;
-    const std::optional<Packing> trial = solve_at(cur, target);
+    double correction = 0;
+    std::optional<Packing> trial = solve_at(cur, target, &correction);
+    // A corrector that moves the state by more than half the predicted non-affine motion (plus
+    // round-off) has left the predictor's neighbourhood: past a fold it can converge on another
+    // branch of the frozen network, and events on the way would go unseen. Treated as a failure.
+    const double predicted_motion = cur.t.v.size() > 0 ? cur.t.v.cwiseAbs().maxCoeff() * std::abs(target - cur.tau) : 0.0;
+    if (trial && correction > 0.5 * predicted_motion + 1e-9) trial.reset();
+    Point nxt;
+    bool at_fold = false;  // nxt is the last state before a fold of the family
     if (!trial) {
       ++m_res.rejected_steps;
       h = 0.5 * std::abs(target - cur.tau);
@@ -696,20 +821,14 @@ PathResult Engine::run(const Packing& start) {
         fold |= std::abs(tau_fold - cur.tau) < std::max(2.0 * std::abs(target - cur.tau), 1e-9) &&
                 std::abs(tau_fold - cur.tau) < 1e-6;
       }
-      if (fold) {
-        TestFunction inst{EventKind::instability, TermKey{}, 0.0, 0.0, false};
-        end_family(cur, static_cast<int>(m_res.events.size()));
-        Point nxt;
-        if (!resolve(cur, {inst}, nxt)) break;
-        cur = std::move(nxt);
-        begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
-        m_prev_lambda = kNaN;
-        h = m_opt.max_step;
-      }
-      continue;
+      if (!fold) continue;
+      // Locate the fold to locate_tol; events between cur and the fold come first (below).
+      nxt = locate_fold(cur, target);
+      at_fold = true;
+    } else {
+      nxt = make_point(*trial);
+      nxt.tau = target;  // the nominal parameter (phi recomputed from L differs in the last bits)
     }
-    Point nxt = make_point(*trial);
-    nxt.tau = target;  // the nominal parameter (phi recomputed from L differs in the last bits)
     // Crossings: valid at cur, invalid at nxt; or a Hermite dip in between (double crossing).
     std::map<TestKey, const TestFunction*> at_next;
     for (const TestFunction& f : nxt.tests) at_next[key_of(f)] = &f;
@@ -741,7 +860,7 @@ PathResult Engine::run(const Packing& start) {
         p_stop = true;
       }
     }
-    if (crossed.empty() && dip) {
+    if (crossed.empty() && dip && !at_fold) {
       ++m_res.rejected_steps;
       h = 0.5 * std::abs(target - cur.tau);
       no_grow = 4;
@@ -816,6 +935,16 @@ PathResult Engine::run(const Packing& start) {
       }
       cur = std::move(nxt);
       m_family_states.emplace_back(cur.tau, cur.p);
+      if (at_fold) {
+        // The family ends at its fold: a jump change.
+        const TestFunction inst{EventKind::instability, TermKey{}, 0.0, 0.0, false};
+        end_family(cur, static_cast<int>(m_res.events.size()));
+        Point after;
+        if (!resolve(cur, {inst}, after)) break;
+        cur = std::move(after);
+        begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
+        h = m_opt.max_step;
+      }
       continue;
     }
     // Locate every crossing; the earliest is the event, roots within simultaneous_tol join it.
@@ -837,6 +966,20 @@ PathResult Engine::run(const Packing& start) {
       if (!listed && f.has_rate && m_dir * f.rate < 0 &&
           std::abs(f.value) < m_opt.simultaneous_tol * std::abs(f.rate)) {
         set.push_back(f);
+      }
+    }
+    // The twin of an end-end contact (A's end against B's end is also B's end against A's end,
+    // with the same distance) changes with it: a slowly moving pair has roots ~1e-16 / rate
+    // apart, which can exceed simultaneous_tol, and one twin alone is a phantom change.
+    for (size_t k = 0, n = set.size(); k < n; ++k) {
+      const TestFunction f = set[k];
+      if (f.kind != EventKind::contact_open && f.kind != EventKind::contact_close) continue;
+      for (const TestFunction& g : ev.tests) {
+        const bool mirrored = g.kind == f.kind && g.key.A == f.key.B && g.key.B == f.key.A &&
+                              g.key.shift.m1 == -f.key.shift.m1 && g.key.shift.m2 == -f.key.shift.m2;
+        const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& h) { return key_of(h) == key_of(g); });
+        const double f_now = matching_value(f, ev.tests);
+        if (mirrored && !listed && std::abs(g.value - f_now) < 1e-12) set.push_back(g);
       }
     }
     // Samples that fall before the event.

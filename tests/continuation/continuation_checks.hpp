@@ -263,7 +263,9 @@ struct RawNetwork {
 
 inline RawNetwork raw_network(const Network& canonical, const Packing& at) {
   std::map<std::tuple<int, int, int>, std::vector<LatticeShift>> touching;
-  for (const Term& t : candidate_terms(at, find_pair_images(at, 0.0, PairSearch::automatic), false)) {
+  // A small skin: terms added at a point change sit at r = sigma up to round-off, on either side.
+  constexpr double skin = 1e-6;
+  for (const Term& t : candidate_terms(at, find_pair_images(at, skin, PairSearch::automatic), false, skin)) {
     if (t.g.r - t.sigma < 1e-9) touching[{t.key.A, t.key.B, t.key.a}].push_back(t.key.shift);
   }
   // Offsets delta = o_B - o_A (for A < B; the term B>A of the same image carries -delta) per pair.
@@ -313,17 +315,33 @@ inline RawNetwork raw_network(const Network& canonical, const Packing& at) {
 /// does (tangent predictor, Newton corrector); nullopt where the corrector finds no state.
 inline std::optional<Packing> family_state_at(const FrozenNetwork& fam, const Packing& before, PathKind kind,
                                               double P_t, double dtau) {
-  Packing p = before;
-  const FrozenEvaluation e = fam.evaluate(p);
-  const Tangent t = fam.tangent(p, kind, e);
-  FrozenNetwork::predict(p, kind, t, dtau);
-  if (kind == PathKind::gamma) {
-    scale_to_phi(p, path_parameter(before, kind) + dtau);
-  } else {
-    p.box.gamma = before.box.gamma + dtau;
+  auto step = [&](const Packing& from, double h) -> std::optional<Packing> {
+    Packing p = from;
+    const FrozenEvaluation e = fam.evaluate(p);
+    const Tangent t = fam.tangent(p, kind, e);
+    FrozenNetwork::predict(p, kind, t, h);
+    if (kind == PathKind::gamma) {
+      scale_to_phi(p, path_parameter(from, kind) + h);
+    } else {
+      p.box.gamma = from.box.gamma + h;
+    }
+    if (!fam.correct(p, kind, P_t).converged) return std::nullopt;
+    return p;
+  };
+  if (std::optional<Packing> p = step(before, dtau)) return p;
+  // Next to a fold the tangent diverges (~1/lambda_min) and one predictor step of dtau leaves the
+  // corrector's basin: walk there in steps growing from dtau / 2^20, each predicted afresh.
+  Packing cur = before;
+  double done = 0, h = dtau / (1 << 20);
+  while (std::abs(done) < std::abs(dtau)) {
+    if (std::abs(done + h) > std::abs(dtau)) h = dtau - done;
+    std::optional<Packing> p = step(cur, h);
+    if (!p) return std::nullopt;
+    cur = *p;
+    done += h;
+    h *= 2;
   }
-  if (!fam.correct(p, kind, P_t).converged) return std::nullopt;
-  return p;
+  return cur;
 }
 
 /// Groups of check_events (each a separate test, so that a failure names what fails).
@@ -466,8 +484,22 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
         trig = &f;
       }
     }
+    const bool unjamming = r.unjammed && ev.family_after < 0 && !ev.point;
     if (!(checks & check_location)) {
       // location not checked here
+    } else if (unjamming && ev.kind == EventKind::contact_open) {
+      // Unjamming on a fixed-phi path: every contact opens at once where lambda_min touches zero,
+      // a bifurcation (the corrector may continue on another branch past it), so the location is
+      // checked by the linear distance of every contact to its root: value / |rate| < 1e-10.
+      double worst = 0;
+      for (const TestFunction& f : tests) {
+        if (f.kind != EventKind::contact_open || !f.has_rate || f.rate == 0) continue;
+        worst = std::max(worst, std::abs(f.value) / std::abs(f.rate));
+      }
+      local.max_distance = std::max(local.max_distance, worst);
+      if (worst < kTolLocate) ++local.bracketed;
+      EXPECT_LT(worst, kTolLocate) << where << ": the unjamming is not located (a contact is " << worst
+                                   << " from its root)";
     } else if (!trig) {
       // e.g. a rattler caged by its neighbours: its contacts are not watched by test functions.
       ++local.unmatched;
@@ -478,7 +510,20 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
                                               ? kTestFunctionRoundoff / std::abs(trig->rate)
                                               : 0.0);
       const double dir = r.families.back().tau_end >= r.families.front().tau_start ? 1.0 : -1.0;
-      const std::optional<Packing> lo = family_state_at(fam, before, kind, P_t, -dir * window);
+      // A fold (saddle-node) is checked from further back: there lambda_min^2 is linear in tau,
+      // so lambda at tau - W and at the event give the distance to the fold, which must be below
+      // the window. (A state within ~1e-16 of the fold can only be left by tiny steps.)
+      const bool fold = ev.kind == EventKind::instability;
+      const double back = fold ? 100 * window : window;
+      std::optional<Packing> lo;
+      if (fold) {
+        // Near a fold the family's tangent diverges and a walk back from the event may land on
+        // another branch: reach tau - W by following the family again from its first state.
+        const PathResult again = follow_path(fb.first_state, path_options(kind, P_t, ev.tau - dir * back, {}, SampleDetail::basic));
+        if (again.completed && again.families.back().signature == fb.signature) lo = again.final_state;
+      } else {
+        lo = family_state_at(fam, before, kind, P_t, -dir * back);
+      }
       const std::optional<Packing> hi = family_state_at(fam, before, kind, P_t, +dir * window);
       auto value_at = [&](const Packing& p) {
         const FrozenEvaluation ep = fam.evaluate(p);
@@ -486,20 +531,20 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       };
       const double f_lo = lo ? value_at(*lo) : std::numeric_limits<double>::quiet_NaN();
       const double f_hi = hi ? value_at(*hi) : std::numeric_limits<double>::quiet_NaN();
-      // Valid a window before the event, crossed (or no state of the family) a window after it.
-      const bool valid_lo = lo && f_lo > 0;
+      // Distance to the root: linear in tau for term functions; lambda^2 linear at a fold.
+      double distance = std::numeric_limits<double>::quiet_NaN();
+      if (fold && lo) {
+        distance = trig->value * trig->value * back / std::abs(f_lo * f_lo - trig->value * trig->value);
+      } else if (lo && hi) {
+        distance = std::abs(trig->value) * 2 * window / std::abs(f_hi - f_lo);
+      }
+      if (std::isfinite(distance)) local.max_distance = std::max(local.max_distance, distance);
+      // Valid a window before the event (at a fold: lambda falls towards the event and its root
+      // is within the window), crossed (or no state of the family) a window after it.
+      const bool valid_lo = fold ? lo && f_lo > trig->value && trig->value > 0 && distance < window : lo && f_lo > 0;
       const bool crossed_hi = !hi || f_hi < 0;
       if (valid_lo && crossed_hi) ++local.bracketed;
-      // Distance to the root: linear in tau for term functions; for the eigenvalue at a fold
-      // lambda^2 is linear in tau (saddle-node), which gives the estimate printed on failure.
-      double distance = std::numeric_limits<double>::quiet_NaN();
-      if (lo && hi) {
-        distance = ev.kind == EventKind::instability
-                       ? trig->value * trig->value * 2 * window / std::abs(f_hi * f_hi - f_lo * f_lo)
-                       : std::abs(trig->value) * 2 * window / std::abs(f_hi - f_lo);
-        local.max_distance = std::max(local.max_distance, distance);
-      }
-      EXPECT_TRUE(valid_lo) << where << ": test function " << f_lo << " at tau - " << window << " (at tau: "
+      EXPECT_TRUE(valid_lo) << where << ": test function " << f_lo << " at tau - " << back << " (at tau: "
                             << trig->value << ", rate " << trig->rate << "; estimated distance to the root "
                             << distance << ")";
       EXPECT_TRUE(crossed_hi) << where << ": test function " << f_hi << " at tau + " << window << " (at tau: "

@@ -19,19 +19,8 @@ inline std::string open_issue(const std::string& test, const std::string& label)
     const char* reason;
   };
   static const Entry entries[] = {
-      {"AreLocatedTo1em10", "",
-       "folds are located only to ~1e-7..1e-6 (fold extrapolation ends the family before the root "
-       "finder reaches 1e-10), and slowly opening contacts land eps/rate past the root"},
-      {"AreClassifiedAsPointOrJumpChanges", "pressure_N16",
-       "N = 16: coincident end-end terms separate at openings / contacts missed near folds"},
-      {"AreClassifiedAsPointOrJumpChanges", "phi_N16_R100",
-       "N = 16 disks: a contact missed near a fold leaves a state off balance"},
-      {"StatesOnBothSidesAreForceBalanced", "pressure_N6_R200_P1em04",
-       "a contact missed before a type-change jump (residual 6e-4)"},
       {"TermsSumToTheLinearResponseG", "N16_R150_P1em0",
        "stress-dilatancy stencil (h = 3e-5) coarser than sharp features at type changes"},
-      {"StressRatioEqualsDilatancy", "N6_R200_P1em07",
-       "samples off by up to 3e-3 in P near late-located events at P = 1e-7"},
       {"StressRatioEqualsDilatancy", "N16_R200_P1em07",
        "samples off by up to 3e-3 in P near late-located events at P = 1e-7"},
   };
