@@ -160,7 +160,7 @@ Point Engine::make_point(Packing p) {
   pt.tau = path_parameter(p, m_opt.kind);
   pt.e = m_fam->evaluate(p);
   pt.t = m_fam->tangent(p, m_opt.kind, pt.e);
-  pt.tests = test_functions(p, *m_fam, m_opt.kind, pt.e, pt.t);
+  pt.tests = test_functions(p, *m_fam, pt.e, pt.t);
   pt.p = std::move(p);
   return pt;
 }
@@ -760,6 +760,13 @@ PathResult Engine::run(const Packing& start) {
     return m_res;
   }
   Point cur = make_point(p0);
+  // Rattlers are frozen by the corrector, which moves their cage (P is restored to P_t): let them
+  // settle in it, as at every accepted step.
+  if (!relax_rattlers(cur)) {
+    m_res.message = "a rattler of the start state does not fit its cage at P_t";
+    m_res.final_state = cur.p;
+    return m_res;
+  }
   m_dir = m_opt.tau_end >= cur.tau ? 1.0 : -1.0;
   // Targets to land on exactly, in path order.
   std::vector<double> samples;
@@ -958,6 +965,9 @@ PathResult Engine::run(const Packing& start) {
     }
     const std::optional<Packing> ps = solve_at(cur, tau_star);
     Point ev = ps ? make_point(*ps) : cur;
+    // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps
+    // (a rattler that no longer fits is caged at the next accepted step of the new family).
+    relax_rattlers(ev);
     // Other functions at zero there (e.g. the other contacts of a particle becoming a rattler).
     for (const TestFunction& f : ev.tests) {
       if (f.kind == EventKind::instability) continue;
@@ -984,7 +994,11 @@ PathResult Engine::run(const Packing& start) {
     }
     // Samples that fall before the event.
     while (next_sample < samples.size() && m_dir * (samples[next_sample] - ev.tau) < 0) {
-      if (const auto sp = solve_at(cur, samples[next_sample])) record_sample(light_point(*sp, samples[next_sample]));
+      if (const auto sp = solve_at(cur, samples[next_sample])) {
+        Point lp = light_point(*sp, samples[next_sample]);
+        relax_rattlers(lp);
+        record_sample(lp);
+      }
       ++next_sample;
     }
     end_family(ev, static_cast<int>(m_res.events.size()));

@@ -42,7 +42,18 @@ GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int
     y.row(k) = c.row(k) / lam[k];
   }
   out.x = es.eigenvectors() * y;
+  out.zero_modes.resize(n, std::min(n_zero, n));
+  for (int k = 0; k < std::min(n_zero, n); ++k) out.zero_modes.col(k) = es.eigenvectors().col(order[k]);
   return out;
+}
+
+Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, const Eigen::MatrixXd& Z) {
+  // M restricted to the complement of span(Z) = (M + c Z Z^T)^-1 there; one LDLT instead of an
+  // eigendecomposition (c of the order of M's diagonal keeps the sum well conditioned).
+  const double c = std::max(M.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+  const Eigen::MatrixXd Ms = 0.5 * (M + M.transpose()) + c * Z * Z.transpose();
+  Eigen::MatrixXd x = Ms.ldlt().solve(b - Z * (Z.transpose() * b));
+  return x - Z * (Z.transpose() * x);
 }
 
 FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy)
@@ -123,6 +134,8 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   double m = merit(e, p);
   double best = m;
   int stalled = 0;
+  Eigen::MatrixXd zero_modes;
+  double last_step = std::numeric_limits<double>::infinity();
   for (int it = 0; it < 40; ++it) {
     res.iterations = it;
     if (m < 1e-16) break;
@@ -137,11 +150,23 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     Eigen::VectorXd rhs(K.rows());
     rhs.head(n) = -(Pi * e.g);
     if (kind == PathKind::pressure) rhs[n] = -(e.affine.dU[1] + 2.0 * P_target * A);
-    const GaugedSolve sol = gauged_solve(K, rhs, n_zero);
+    // The gauge modes (translations, sliders) come from an eigendecomposition; once the steps
+    // are small (the state, and so its slider modes, hardly moves) they are reused and the step
+    // is one LDLT solve in their complement.
+    Eigen::MatrixXd step;
+    if (zero_modes.cols() == 0 || !(last_step < 1e-6)) {
+      GaugedSolve sol = gauged_solve(K, rhs, n_zero);
+      step = std::move(sol.x);
+      zero_modes = std::move(sol.zero_modes);
+    } else {
+      step = gauged_solve(K, rhs, zero_modes);
+    }
+    last_step = step.cwiseAbs().maxCoeff();
+    const Eigen::MatrixXd& x = step;
     // Full Newton steps: near a fold the merit may rise for a step or two before the quadratic
     // convergence sets in (a backtracking search was tried and crawls there instead).
-    for (int a = 0; a < n; ++a) p.q[m_dofs[a]] += sol.x(a, 0);
-    if (kind == PathKind::pressure) apply_scaling(p, std::exp(std::clamp(sol.x(n, 0), -0.01, 0.01)));
+    for (int a = 0; a < n; ++a) p.q[m_dofs[a]] += x(a, 0);
+    if (kind == PathKind::pressure) apply_scaling(p, std::exp(std::clamp(x(n, 0), -0.01, 0.01)));
     e = evaluate(p);
     m = merit(e, p);
     if (!std::isfinite(m)) break;

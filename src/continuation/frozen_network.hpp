@@ -79,7 +79,11 @@ class FrozenNetwork {
 struct GaugedSolve {
   Eigen::MatrixXd x;
   double min_eigenvalue = 0;
+  Eigen::MatrixXd zero_modes;  ///< the dropped eigenvectors, one per column
 };
 GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int n_zero);
+/// The same with the gauge modes given (orthonormal columns of Z, e.g. zero_modes of a nearby
+/// matrix): x solves M x = b in the complement of span(Z), by one LDLT.
+Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, const Eigen::MatrixXd& Z);
 
 }  // namespace phigamma

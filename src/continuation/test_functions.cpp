@@ -32,8 +32,8 @@ TermRates term_rates(const Term& t, const Tangent& tan) {
   return {t.g.grad.dot(z), projection_gradient(t).dot(z)};
 }
 
-std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& fam, PathKind kind,
-                                         const FrozenEvaluation& e, const Tangent& tan) {
+std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& fam, const FrozenEvaluation& e,
+                                         const Tangent& tan) {
   std::vector<TestFunction> out;
   std::set<TermKey> in_network;
   for (const Term& t : e.terms) {
@@ -58,7 +58,8 @@ std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& 
     if (in_network.count(t.key) || rattler[t.key.A] || rattler[t.key.B]) continue;
     out.push_back({EventKind::contact_close, t.key, t.g.r - t.sigma, term_rates(t, tan).r, true});
   }
-  TestFunction inst{EventKind::instability, TermKey{}, fam.stability(p, kind, e), 0.0, false};
+  // The tangent's solve has the smallest non-trivial eigenvalue of the same stability matrix.
+  TestFunction inst{EventKind::instability, TermKey{}, tan.min_eigenvalue, 0.0, false};
   out.push_back(inst);
   return out;
 }

@@ -28,8 +28,8 @@ struct TestFunction {
 };
 
 /// All test functions at the state p of a family, with rates from the tangent t.
-std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& fam, PathKind kind,
-                                         const FrozenEvaluation& e, const Tangent& t);
+std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& fam, const FrozenEvaluation& e,
+                                         const Tangent& t);
 
 /// Value of the test function matching `f` (same kind and key) at another state, +inf if that
 /// term cannot touch there.

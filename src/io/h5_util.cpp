@@ -1,6 +1,7 @@
 // Small HDF5 helpers shared by every file format: files, groups, attributes and datasets.
 #include "io/h5_util.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -180,7 +181,15 @@ void write_dataset(const H5::Group& parent, const std::string& name, const H5::D
     H5::DataSet ds = parent.createDataSet(name, file_type, space);
     hsize_t n = 1;
     for (hsize_t d : dims) n *= d;
-    if (n > 0) ds.write(buf, mem_type);  // an empty Eigen vector may have a null data pointer
+    if (n > 0) {  // an empty Eigen vector may have a null data pointer
+      // A type conversion (variable-length strings) otherwise uses a zeroed 1 MiB buffer per
+      // write, which dominated writing map checkpoints with many small datasets.
+      H5::DSetMemXferPropList xfer;
+      const std::size_t bytes = std::max<std::size_t>(4096, static_cast<std::size_t>(n) *
+                                                                 std::max(file_type.getSize(), mem_type.getSize()));
+      xfer.setBuffer(bytes, nullptr, nullptr);
+      ds.write(buf, mem_type, H5::DataSpace::ALL, H5::DataSpace::ALL, xfer);
+    }
   });
 }
 

@@ -16,7 +16,8 @@ enum class PairSearch {
 };
 
 /// Candidate pair images with centre distance < reach_i + reach_j + skin. The list stays exact
-/// while every centre has moved less than skin/2 since it was built and the box is unchanged
+/// while twice the largest centre displacement plus the change of the lattice shifts (box changes
+/// of up to 1%) stays below the skin
 /// (whether two particles can touch depends only on their centres, never on the angles).
 class NeighbourList {
  public:

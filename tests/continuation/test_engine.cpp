@@ -3,8 +3,6 @@
 // fixed-phi paths of N = 6 and 16 packings; larger ensembles are in test_engine_slow.cpp.
 #include <gtest/gtest.h>
 
-#include "continuation/open_issues.hpp"
-
 #include <cstdlib>
 #include <ostream>
 
@@ -82,7 +80,6 @@ class Events : public ::testing::TestWithParam<EventCase> {
  protected:
   /// Follow the path of every seed and apply the selected checks of check_events.
   void run(unsigned checks) {
-    PHIGAMMA_SKIP_IF_OPEN();
     const EventCase& c = GetParam();
     const std::string label = to_string(c.kind) + "_" + test::case_label(c.N, c.R, c.P);
     test::SeedTally tally;
