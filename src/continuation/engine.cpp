@@ -172,7 +172,7 @@ double Engine::linear_G(const Packing& p, const FrozenNetwork& fam) {
 
 Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
   Sample s;
-  const FrozenEvaluation e = fam.evaluate(pt.p);
+  const FrozenEvaluation& e = pt.e;  // of this family at pt.p (rattlers, which may have moved since, do not enter)
   s.gamma = pt.p.box.gamma;
   s.phi = packing_fraction(pt.p);
   s.P = e.P;
@@ -182,8 +182,9 @@ Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
   s.rattlers = fam.floppy().n_rattlers;
   s.G = s.G_affine = s.G_nonaffine = s.G1 = s.G2 = s.G3 = kNaN;
   s.dphi_dgamma_P = s.curvature = kNaN;
-  s.min_eigenvalue = fam.stability(pt.p, m_opt.kind, e);
+  s.min_eigenvalue = kNaN;
   if (m_opt.detail == SampleDetail::basic) return s;
+  s.min_eigenvalue = fam.stability(pt.p, m_opt.kind, e);
   const LinearResponse lr = linear_response(pt.p, e.terms, fam.floppy());
   s.G = lr.G();
   s.G_affine = lr.G_affine();

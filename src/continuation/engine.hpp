@@ -14,7 +14,7 @@ namespace phigamma {
 
 /// How much is computed at each sample.
 enum class SampleDetail {
-  basic,          ///< gamma, phi, P, U, Sigma, contacts
+  basic,          ///< gamma, phi, P, U, Sigma, contacts (min_eigenvalue NaN)
   moduli,         ///< + G, G_affine, G_nonaffine, smallest eigenvalue (linear response)
   decomposition,  ///< + G1, G2, G3, (dphi/dgamma)_P and d2phi/dgamma2 (stress-dilatancy stencil)
 };

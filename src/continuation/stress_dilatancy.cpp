@@ -93,8 +93,8 @@ DilatancyTerms stress_dilatancy_terms(const Packing& sample, const FrozenNetwork
                                       double d) {
   // Near a fold of phi_P(gamma) (or a sharp bend of the family) the curve changes on scales
   // below h: there the stencil is refined (h / 4 each time, down to h / 1024) until the two
-  // stencils of the Richardson pair agree to 1e-5 of the terms, keeping the refinement whose
-  // pair agreed best. If no central stencil fits (a sample at the end of a family whose frozen
+  // stencils of the Richardson pair agree to 1e-5 of the terms, keeping the last refinement that
+  // still cut their disagreement (below that, round-off ~eps/h^2 takes over). If no central stencil fits (a sample at the end of a family whose frozen
   // continuation folds right past it), one-sided stencils on either side are tried the same way.
   DilatancyTerms best;
   double best_spread = std::numeric_limits<double>::infinity();
@@ -103,7 +103,9 @@ DilatancyTerms stress_dilatancy_terms(const Packing& sample, const FrozenNetwork
     for (int k = 0; k < 6 && !(best_spread < 1e-5); ++k, hk /= 4) {
       double spread = 0;
       const DilatancyTerms t = richardson(sample, fam, hk, d, side, spread);
-      if (t.valid && spread < best_spread) {
+      // A refinement counts only if it cuts the spread by 4 or more: where truncation dominates
+      // the spread falls as h^2 (16x per step), where round-off does it does not fall.
+      if (t.valid && spread < 0.25 * best_spread) {
         best = t;
         best_spread = spread;
       }

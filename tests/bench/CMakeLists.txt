@@ -13,3 +13,8 @@ target_include_directories(bench_g_scaling PRIVATE ${PHIGAMMA_TESTS_DIR})
 # the exact engine against the paper-style stepper along the same N = 6 paths.
 add_executable(bench_continuation bench_continuation.cpp)
 target_link_libraries(bench_continuation PRIVATE phigamma::core)
+
+# Issue 5, acceptance 4 (informative): the default N = 6 map on one core and its ratio to the
+# brute-force mode on the same grid. Run from the source tree: build/tests/bench/bench_map.
+add_executable(bench_map bench_map.cpp)
+target_link_libraries(bench_map PRIVATE phigamma::core phigamma::io)

@@ -1,0 +1,78 @@
+// Issue 5, acceptance 4 (informative, not a test): time of the default N = 6 map on one core and
+// its ratio to the brute-force mode (affine step + FIRE at every grid point) on the same grid,
+// measured in one run. No checkpoints or files: the time is the computation only.
+// Usage: bench_map [CONFIG=maps/n6_circulo_R2.json] [brute_stride=20]. Brute force costs ~1 s per
+// column of 401 points, so by default it is timed on every brute_stride-th column (both methods
+// are timed on that subset too, and the full-grid brute-force time is that subset's per-column
+// time times the number of columns; brute_stride = 1 times the whole grid).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "io/map_io.hpp"
+#include "maps/phi_gamma_map.hpp"
+
+using namespace phigamma;
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : "maps/n6_circulo_R2.json";
+  const int stride = argc > 2 ? std::atoi(argv[2]) : 20;
+  MapConfig cfg;
+  try {
+    cfg = read_map_config(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  if (stride < 1) {
+    std::fprintf(stderr, "error: brute_stride must be >= 1\n");
+    return 1;
+  }
+  const Eigen::VectorXd gamma = Eigen::VectorXd::LinSpaced(cfg.n_gamma, 0.0, cfg.gamma_max);
+  const Clock::time_point t0 = Clock::now();
+  const JammingLine line = trace_jamming_line(cfg, gamma, {});
+  const double t_line = since(t0);
+  const Eigen::VectorXd phi = phi_grid(cfg, line);
+
+  // Continuation, every column, one thread.
+  cfg.method = "continuation";
+  std::vector<double> t_col(cfg.n_gamma, 0.0);
+  const Clock::time_point t1 = Clock::now();
+  for (int k = 0; k < cfg.n_gamma; ++k) {
+    const Clock::time_point tk = Clock::now();
+    compute_column(cfg, line, k, phi);
+    t_col[k] = since(tk);
+  }
+  const double t_cont = t_line + since(t1);
+
+  // Brute force on the subset.
+  cfg.method = "brute_force";
+  double t_brute_subset = 0, t_cont_subset = 0;
+  int n_subset = 0;
+  for (int k = 0; k < cfg.n_gamma; k += stride) {
+    const Clock::time_point tk = Clock::now();
+    compute_column(cfg, line, k, phi);
+    t_brute_subset += since(tk);
+    t_cont_subset += t_col[k];
+    ++n_subset;
+    std::fprintf(stderr, "\rbrute force: %d columns, %.1f s", n_subset, t_brute_subset);
+  }
+  std::fprintf(stderr, "\n");
+  const double t_brute = t_brute_subset / n_subset * cfg.n_gamma;
+  std::printf("map %s: N = %d, R = %g, %d x %d grid, one thread\n", cfg.name.c_str(), cfg.N, cfg.R, cfg.n_gamma,
+              cfg.n_phi);
+  std::printf("  continuation: %.2f s (jamming line %.2f s, columns %.2f s)\n", t_cont, t_line, t_cont - t_line);
+  std::printf("  brute force on %d columns (every %d-th): %.2f s; continuation on the same columns: %.2f s "
+              "(ratio %.1f)\n",
+              n_subset, stride, t_brute_subset, t_cont_subset, t_brute_subset / t_cont_subset);
+  std::printf("  brute force, whole grid%s: %.1f s; ratio to the continuation map (jamming line included): %.1f\n",
+              stride > 1 ? " (per-column time of the subset x columns)" : "", t_brute, t_brute / t_cont);
+  return 0;
+}
