@@ -45,42 +45,37 @@ TestKey key_of(const TestFunction& f) {
 /// Tolerance below which a test function counts as crossed (round-off of distances ~1e-15).
 double crossing_eps(const TestFunction& f) { return f.kind == EventKind::instability ? 1e-12 : 1e-14; }
 
-/// Force balance of the true energy (all contacts, not a frozen network), rattlers aside:
-/// max |force| <= 1e-9 of the largest contact force (+1e-13).
-bool balanced_state(const Packing& p, const std::vector<char>* rattler = nullptr) {
+/// The true energy (all contacts, not a frozen network) at p, rattlers aside: max |force| and
+/// the largest contact force |V'| (no contact: infinite force), and P.
+struct TrueBalance {
+  double max_force = std::numeric_limits<double>::infinity();
+  double scale = 0;
+  double P = 0;
+};
+TrueBalance true_balance(const Packing& p, const std::vector<char>* rattler = nullptr) {
+  TrueBalance out;
   const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false);
-  if (terms.empty()) return false;
+  if (terms.empty()) return out;
   Eigen::VectorXd g = gradient(terms, p.n_dof());
   for (int i = 0; rattler != nullptr && i < p.N(); ++i) {
     if (!(*rattler)[i]) continue;
     g[p.dof_x(i)] = g[p.dof_y(i)] = 0;
     if (p.dof_theta(i) >= 0) g[p.dof_theta(i)] = 0;
   }
-  double scale = 0;
-  for (const Term& t : terms) scale = std::max(scale, std::abs(t.dV));
-  return g.cwiseAbs().maxCoeff() <= 1e-9 * scale + 1e-13;
+  for (const Term& t : terms) out.scale = std::max(out.scale, std::abs(t.dV));
+  out.max_force = g.cwiseAbs().maxCoeff();
+  out.P = pressure(terms, p.box);
+  return out;
+}
+
+/// Force balance of the true energy: max |force| <= 1e-9 of the largest contact force (+1e-13).
+bool balanced_state(const Packing& p, const std::vector<char>* rattler = nullptr) {
+  const TrueBalance b = true_balance(p, rattler);
+  return b.max_force <= 1e-9 * b.scale + 1e-13;
 }
 
 class Engine {
  public:
-  /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
-  /// over the largest contact force, and for pressure paths also |P - P_t| / P_t.
-  double true_imbalance(const Packing& p, const std::vector<char>& rattler) const {
-    const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false);
-    if (terms.empty()) return std::numeric_limits<double>::infinity();
-    Eigen::VectorXd g = gradient(terms, p.n_dof());
-    for (int i = 0; i < p.N(); ++i) {
-      if (!rattler[i]) continue;
-      g[p.dof_x(i)] = g[p.dof_y(i)] = 0;
-      if (p.dof_theta(i) >= 0) g[p.dof_theta(i)] = 0;
-    }
-    double scale = 0;
-    for (const Term& t : terms) scale = std::max(scale, std::abs(t.dV));
-    double out = g.cwiseAbs().maxCoeff() / scale;
-    if (m_opt.kind == PathKind::pressure) out = std::max(out, std::abs(pressure(terms, p.box) - m_opt.P_target) / m_opt.P_target);
-    return out;
-  }
-
   Engine(const EngineOptions& opt) : m_opt(opt) {}
 
   PathResult run(const Packing& start);
@@ -92,6 +87,13 @@ class Engine {
   std::optional<Packing> solve_at(const Point& base, double tau, double* correction = nullptr);
   Point make_point(Packing p);
   bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
+  /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
+  /// over the largest contact force, and for pressure paths also |P - P_t| / P_t.
+  double true_imbalance(const Packing& p) const {
+    const TrueBalance b = true_balance(p, &m_fam->floppy().rattler);
+    const double force = b.max_force / b.scale;
+    return m_opt.kind == PathKind::pressure ? std::max(force, std::abs(b.P - m_opt.P_target) / m_opt.P_target) : force;
+  }
   /// A state with its evaluation only (no tangent, no test functions), for samples.
   Point light_point(Packing p, double tau) {
     Point pt;
@@ -687,7 +689,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
     // overlap (then the event state itself is the better one).
     Packing polished = ev.p;
     const bool ok = m_fam->correct(polished, m_opt.kind, m_opt.P_target).converged &&
-                    true_imbalance(polished, m_fam->floppy().rattler) < true_imbalance(ev.p, m_fam->floppy().rattler);
+                    true_imbalance(polished) < true_imbalance(ev.p);
     next = make_point(ok ? polished : ev.p);
     rec.point = true;
   } else {
@@ -753,14 +755,24 @@ PathResult Engine::run(const Packing& start) {
       }
     }
   }
-  set_family(FrozenNetwork::of_state(p0));
-  const CorrectorResult c0 = m_fam->correct(p0, m_opt.kind, m_opt.P_target);
-  if (!c0.converged) {
-    m_res.message = "the corrector does not converge at the start state";
-    m_res.final_state = p0;
-    return m_res;
+  // Bringing the start to the path (P = P_t) moves it: a pair a few 1e-9 from touching can close,
+  // or a contact open, on the way. The family is then re-derived from the corrected state until
+  // every test function of its terms is on the valid side.
+  Point cur;
+  for (int attempt = 0;; ++attempt) {
+    set_family(FrozenNetwork::of_state(p0));
+    const CorrectorResult c0 = m_fam->correct(p0, m_opt.kind, m_opt.P_target);
+    if (!c0.converged) {
+      m_res.message = "the corrector does not converge at the start state";
+      m_res.final_state = p0;
+      return m_res;
+    }
+    cur = make_point(p0);
+    const bool valid = std::none_of(cur.tests.begin(), cur.tests.end(), [](const TestFunction& f) {
+      return f.kind != EventKind::instability && f.value < -crossing_eps(f);
+    });
+    if (valid || attempt == 4) break;
   }
-  Point cur = make_point(p0);
   // Rattlers are frozen by the corrector, which moves their cage (P is restored to P_t): let them
   // settle in it, as at every accepted step.
   if (!relax_rattlers(cur)) {
