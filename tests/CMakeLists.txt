@@ -26,6 +26,7 @@ function(phigamma_slow_test name)
 endfunction()
 
 phigamma_test(test_model_love_balance model/test_love_balance.cpp)
+phigamma_test(test_model_neighbour_list model/test_neighbour_list.cpp)
 
 add_subdirectory(minimize)
 add_subdirectory(protocols)

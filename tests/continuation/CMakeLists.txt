@@ -5,3 +5,4 @@ phigamma_slow_test(test_continuation_stress_dilatancy_slow test_stress_dilatancy
 phigamma_test(test_continuation_engine test_engine.cpp)
 phigamma_slow_test(test_continuation_engine_slow test_engine_slow.cpp)
 phigamma_test(test_continuation_stepper test_stepper.cpp)
+phigamma_test(test_continuation_gauged_solve test_gauged_solve.cpp)
