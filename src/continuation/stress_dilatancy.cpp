@@ -92,17 +92,19 @@ DilatancyTerms richardson(const Packing& sample, const FrozenNetwork& fam, doubl
 DilatancyTerms stress_dilatancy_terms(const Packing& sample, const FrozenNetwork& fam, double h,
                                       double d) {
   // Near a fold of phi_P(gamma) (or a sharp bend of the family) the curve changes on scales
-  // below h: there the stencil is refined (h / 4 each time, down to h / 1024) until the two
-  // stencils of the Richardson pair agree to 1e-5 of the terms, keeping the last refinement that
-  // still cut their disagreement (below that, round-off ~eps/h^2 takes over). If no central stencil fits (a sample at the end of a family whose frozen
-  // continuation folds right past it), one-sided stencils on either side are tried the same way.
+  // below h. There the stencil is refined, h / 4 and d / 2 each time (next to a fold in gamma the
+  // family may not exist at P (1 +- d) either), until the two stencils of the Richardson pair agree
+  // to 1e-5 of the terms; the last refinement that still cut their disagreement is kept (below
+  // that, round-off ~eps/h^2 takes over). If no central stencil fits (a sample at the end of a
+  // family whose frozen continuation folds right past it), one-sided stencils on either side are
+  // tried the same way.
   DilatancyTerms best;
   double best_spread = std::numeric_limits<double>::infinity();
   for (int side : {0, -1, 1}) {
-    double hk = h;
-    for (int k = 0; k < 6 && !(best_spread < 1e-5); ++k, hk /= 4) {
+    double hk = h, dk = d;
+    for (int k = 0; k < 6 && !(best_spread < 1e-5); ++k, hk /= 4, dk /= 2) {
       double spread = 0;
-      const DilatancyTerms t = richardson(sample, fam, hk, d, side, spread);
+      const DilatancyTerms t = richardson(sample, fam, hk, dk, side, spread);
       // A refinement counts only if it cuts the spread by 4 or more: where truncation dominates
       // the spread falls as h^2 (16x per step), where round-off does it does not fall.
       if (t.valid && spread < 0.25 * best_spread) {

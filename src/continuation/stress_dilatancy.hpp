@@ -18,7 +18,7 @@ namespace phigamma {
 /// ~eps/h^2 in phi. Without Richardson the O(h^2) error is ~(h / family scale)^2, about 1e-5 at
 /// h = 1e-4 for N = 6 disk families; with it the sum matches G(Hessian) to ~1e-7 (tests).
 /// Adaptive: where the two stencils of the Richardson pair differ by more than 1e-5 of the terms
-/// (next to a fold the family bends on scales below h), h is divided by 4 up to five times and
+/// (next to a fold the family bends on scales below h), h is divided by 4 (and d by 2) up to five times and
 /// the best-agreeing pair is kept; where no central stencil has a state (a family end whose
 /// frozen continuation folds just past it), second-order one-sided stencils
 /// gamma + side * {0, h, 2h, 3h} are used instead (tests: <= 1e-4 for N = 16 at such samples).
