@@ -15,6 +15,7 @@
 #include <tuple>
 #include <string>
 #include <utility>
+#include <ostream>
 #include <vector>
 
 #include "continuation/engine.hpp"
@@ -40,6 +41,20 @@ struct PathCase {
   double P = 1e-4;
   std::uint64_t seed = 1;
 };
+
+/// A parametrised case over several seeds (N, R, P and the seeds), named "N16_R150_P1em04".
+struct SeedsCase {
+  int N;
+  double R;
+  double P;
+  std::vector<std::uint64_t> seeds;
+};
+
+inline void PrintTo(const SeedsCase& c, std::ostream* os) { *os << case_label(c.N, c.R, c.P); }
+
+inline std::string seeds_case_label(const ::testing::TestParamInfo<SeedsCase>& info) {
+  return case_label(info.param.N, info.param.R, info.param.P);
+}
 
 inline std::string seed_label(const PathCase& c) {
   return case_label(c.N, c.R, c.P) + "_seed" + std::to_string(c.seed);

@@ -11,18 +11,7 @@
 namespace phigamma {
 namespace {
 
-struct Case {
-  int N;
-  double R;
-  double P;
-  std::vector<std::uint64_t> seeds;
-};
-
-void PrintTo(const Case& c, std::ostream* os) { *os << test::case_label(c.N, c.R, c.P); }
-
-std::string label_of(const ::testing::TestParamInfo<Case>& info) {
-  return test::case_label(info.param.N, info.param.R, info.param.P);
-}
+using Case = test::SeedsCase;
 
 // ---- Acceptance 2: states of pressure paths are force balanced and at P_t (P_t >= 1e-5, see
 // kTolPressure for the precision floor of P at low pressure).
@@ -58,7 +47,7 @@ std::vector<Case> balance_cases() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Acceptance2, PressurePath, ::testing::ValuesIn(balance_cases()), label_of);
+INSTANTIATE_TEST_SUITE_P(Acceptance2, PressurePath, ::testing::ValuesIn(balance_cases()), test::seeds_case_label);
 
 // ---- Acceptance 3: events located to 1e-10 in gamma; point changes continuous with a jump in G;
 // jump changes lower the energy (fixed phi) or the enthalpy (fixed P).

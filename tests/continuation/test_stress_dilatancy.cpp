@@ -10,18 +10,7 @@
 namespace phigamma {
 namespace {
 
-struct Case {
-  int N;
-  double R;
-  double P;
-  std::vector<std::uint64_t> seeds;
-};
-
-void PrintTo(const Case& c, std::ostream* os) { *os << test::case_label(c.N, c.R, c.P); }
-
-std::string label_of(const ::testing::TestParamInfo<Case>& info) {
-  return test::case_label(info.param.N, info.param.R, info.param.P);
-}
+using Case = test::SeedsCase;
 
 // ---- Acceptance 1: G1 + G2 + G3 = G (Hessian linear response) to 1e-4 at every sample.
 
@@ -63,7 +52,7 @@ std::vector<Case> decomposition_cases() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Acceptance1, Decomposition, ::testing::ValuesIn(decomposition_cases()), label_of);
+INSTANTIATE_TEST_SUITE_P(Acceptance1, Decomposition, ::testing::ValuesIn(decomposition_cases()), test::seeds_case_label);
 
 // ---- Acceptance 5: Sigma / P = -(1/phi)(dphi/dgamma)_P at P_t = 1e-7 to 1e-3 relative, and the
 // exact Eq. (6) at finite pressure.
@@ -110,7 +99,7 @@ std::vector<Case> dilatancy_cases() {
   return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Acceptance5, Dilatancy, ::testing::ValuesIn(dilatancy_cases()), label_of);
+INSTANTIATE_TEST_SUITE_P(Acceptance5, Dilatancy, ::testing::ValuesIn(dilatancy_cases()), test::seeds_case_label);
 
 }  // namespace
 }  // namespace phigamma
