@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <utility>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
@@ -117,7 +118,16 @@ class Engine {
   void push_event(EventRecord rec, const Point& after, double U0, double S0, double G0,
                   const Network& old_network);
   // --- events
-  double locate(const Point& base, const TestFunction& f, double tau_hi);
+  /// Root of f between base and tau_hi. `family_ends`: the corrector found no state of the family
+  /// just past the returned parameter, so the sign change there is the end of the family (a fold
+  /// the step jumped over onto another branch), not a root of f.
+  struct Root {
+    double tau = 0;
+    bool family_ends = false;
+    std::optional<Packing> state;  ///< the family's state at tau, if the root finder solved there
+  };
+  Root locate(const Point& base, const TestFunction& f, double tau_hi);
+  Root locate_root(const Point& base, const TestFunction& f, double tau_hi, std::map<double, Packing>& solved);
   Point locate_fold(const Point& cur, double tau_fail);
   bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
   bool relax_rattlers(Point& pt);
@@ -295,8 +305,17 @@ std::optional<std::pair<double, double>> brent_bracket(const std::function<doubl
   return out;
 }
 
-double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
+Engine::Root Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
+  std::map<double, Packing> solved;  // the states the root finder found, by parameter
+  Root root = locate_root(base, f, tau_hi, solved);
+  if (const auto it = solved.find(root.tau); it != solved.end()) root.state = std::move(it->second);
+  return root;
+}
+
+Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, double tau_hi,
+                                 std::map<double, Packing>& solved) {
   const TestKey key = key_of(f);
+  std::vector<double> failed;  // parameters where the corrector found no state
   const double eps = crossing_eps(f);
   // Every evaluated parameter with a positive value: the valid side for the second stage.
   std::vector<double> positive;
@@ -307,7 +326,11 @@ double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
   Point near = base;
   auto value = [&](double tau) {
     std::optional<Packing> p = solve_at(near, tau);
-    if (!p) return -1.0;  // no converged state of the family: beyond its end
+    if (!p) {  // no converged state of the family: beyond its end
+      failed.push_back(tau);
+      return -1.0;
+    }
+    solved[tau] = *p;
     Point pt = make_point(std::move(*p));
     pt.tau = tau;
     for (const TestFunction& g : pt.tests) {
@@ -327,10 +350,12 @@ double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
   // when the value starts at -eps < value <= 0 (a term just added at a point change); if value + eps
   // is already <= 0 at the base, the event is at the base. Stage 2 moves to the root of the value
   // itself (the physical event): stage 1 alone put slowly moving terms eps / rate past it.
-  if (value(base.tau) + eps <= 0) return base.tau;
+  if (value(base.tau) + eps <= 0) return {base.tau, false, {}};
   const auto b1 = brent_bracket([&](double t) { return value(t) + eps; }, base.tau, tau_hi, m_opt.locate_tol);
-  if (!b1) return base.tau;
+  if (!b1) return {base.tau, false, {}};
   double valid = m_dir > 0 ? b1->first : b1->second;  // the family still holds there
+  const double invalid = m_dir > 0 ? b1->second : b1->first;
+  if (std::find(failed.begin(), failed.end(), invalid) != failed.end()) return {valid, true, {}};
   // The bracket is locate_tol wide, so a fast term can still be rate * locate_tol from its
   // root there, which a fresh force evaluation sees: one Newton step in tau onto the root, kept
   // if the value there is zero within round-off.
@@ -342,16 +367,19 @@ double Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
     const double v2 = value(t2);
     return v2 > -eps && v2 < v ? t2 : tau;
   };
-  if (value(valid) > 0) return onto_root(valid);
+  if (value(valid) > 0) return {onto_root(valid), false, {}};
   // The value root lies before `valid`: bracket it from the closest positive evaluation before.
   double from = kNaN;
   for (double t : positive) {
     if (m_dir * (valid - t) > 0 && (!std::isfinite(from) || m_dir * (t - from) > 0)) from = t;
   }
-  if (!std::isfinite(from)) return valid;
+  if (!std::isfinite(from)) return {valid, false, {}};
   const auto b2 = brent_bracket(value, from, valid, m_opt.locate_tol);
-  if (b2) valid = m_dir > 0 ? b2->first : b2->second;
-  return onto_root(valid);
+  if (b2) {
+    valid = m_dir > 0 ? b2->first : b2->second;
+    if (std::find(failed.begin(), failed.end(), m_dir > 0 ? b2->second : b2->first) != failed.end()) return {valid, true, {}};
+  }
+  return {onto_root(valid), false, {}};
 }
 
 Point Engine::locate_fold(const Point& cur, double tau_fail) {
@@ -587,7 +615,25 @@ bool Engine::relax_after_jump(Packing& past) {
     }
     set_family(FrozenNetwork::of_state(past));
     Packing corrected = past;
-    const CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
+    CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
+    // A rattler that FIRE left touching its cage (overlaps at the force tolerance) is pressed to
+    // zero overlap by the corrector: those contacts carry no force; the family is re-derived
+    // without them (the particle is a rattler of it).
+    if (c.converged) {
+      FrozenNetwork without = FrozenNetwork::of_state(corrected);
+      if (without.network().terms.size() != m_fam->network().terms.size()) {
+        Packing again = corrected;
+        const FrozenNetwork previous = *m_fam;
+        set_family(without);
+        const CorrectorResult c2 = m_fam->correct(again, m_opt.kind, m_opt.P_target);
+        if (c2.converged) {
+          corrected = again;
+          c = c2;
+        } else {
+          set_family(previous);
+        }
+      }
+    }
     const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
     if (c.converged && stab > 0) {
       past = corrected;
@@ -799,6 +845,9 @@ PathResult Engine::run(const Packing& start) {
 
   double h = m_opt.max_step;
   int no_grow = 0;  // no step growth for a few steps after a rejected one
+  // Where the root finder found the family to end inside the last step (see Engine::Root): the
+  // next step goes there and is treated as a failed one.
+  std::optional<double> family_ends_at;
   while (m_dir * (m_opt.tau_end - cur.tau) > 0) {
     if (m_opt.observer && !m_opt.observer(cur.tau, static_cast<int>(m_res.events.size()))) {
       m_res.message = "stopped by the observer";
@@ -818,8 +867,9 @@ PathResult Engine::run(const Packing& start) {
       target = samples[next_sample];
     }
     if (m_dir * (target - m_opt.tau_end) >= 0) target = m_opt.tau_end;
+    if (family_ends_at) target = *std::exchange(family_ends_at, std::nullopt);
     double correction = 0;
-    std::optional<Packing> trial = solve_at(cur, target, &correction);
+    std::optional<Packing> trial = target == cur.tau ? std::nullopt : solve_at(cur, target, &correction);
     // A corrector that moves the state by more than half the predicted non-affine motion (plus
     // round-off) has left the predictor's neighbourhood: past a fold it can converge on another
     // branch of the frozen network, and events on the way would go unseen. Treated as a failure.
@@ -969,15 +1019,36 @@ PathResult Engine::run(const Packing& start) {
     }
     // Locate every crossing; the earliest is the event, roots within simultaneous_tol join it.
     std::vector<std::pair<double, const TestFunction*>> roots;
-    for (const TestFunction* f : crossed) roots.emplace_back(locate(cur, *f, nxt.tau), f);
+    std::map<double, Packing> root_states;
+    for (const TestFunction* f : crossed) {
+      const Root root = locate(cur, *f, nxt.tau);
+      roots.emplace_back(root.tau, f);
+      if (root.state) root_states.emplace(root.tau, std::move(*root.state));
+      if (root.family_ends && !at_fold && (!family_ends_at || m_dir * (root.tau - *family_ends_at) < 0)) {
+        family_ends_at = root.tau;
+      }
+    }
     std::sort(roots.begin(), roots.end(), [&](const auto& a, const auto& b) { return m_dir * a.first < m_dir * b.first; });
     const double tau_star = roots.front().first;
+    // The earliest sign change is where the family ends: the step went past a fold onto another
+    // branch. Step there again as a failed step, which finds the fold (or shortens the step).
+    if (family_ends_at && m_dir * (*family_ends_at - tau_star) <= 0) continue;
+    family_ends_at.reset();
     std::vector<TestFunction> set;
     for (const auto& [tau, f] : roots) {
       if (std::abs(tau - tau_star) <= m_opt.simultaneous_tol) set.push_back(*f);
     }
-    const std::optional<Packing> ps = solve_at(cur, tau_star);
-    Point ev = ps ? make_point(*ps) : cur;
+    std::optional<Packing> ps;
+    if (const auto it = root_states.find(tau_star); it != root_states.end()) {
+      ps = std::move(it->second);
+    } else {
+      ps = solve_at(cur, tau_star);
+    }
+    if (!ps && !at_fold) {
+      family_ends_at = tau_star;  // no state at the root: as a failed step to there
+      continue;
+    }
+    Point ev = ps ? make_point(std::move(*ps)) : cur;
     // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps
     // (a rattler that no longer fits is caged at the next accepted step of the new family).
     relax_rattlers(ev);

@@ -71,8 +71,11 @@ FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles
   }
 }
 
-FrozenNetwork FrozenNetwork::of_state(const Packing& p) {
-  const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), true);
+FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap) {
+  std::vector<Term> terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), true);
+  double largest = 0;
+  for (const Term& t : terms) largest = std::max(largest, t.sigma - t.g.r);
+  std::erase_if(terms, [&](const Term& t) { return t.sigma - t.g.r <= min_overlap * largest; });
   FloppyParticles floppy = find_floppy_particles(p, terms);
   Network backbone = network_of(backbone_terms(terms, floppy));
   return FrozenNetwork(p, std::move(backbone), std::move(floppy));
@@ -136,6 +139,10 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   int stalled = 0;
   Eigen::MatrixXd zero_modes;
   double last_step = std::numeric_limits<double>::infinity();
+  // The best iterate is kept: next to a fold K is nearly singular, and a Newton step from a state
+  // already at the round-off floor can throw it far off.
+  Packing best_state = p;
+  double best_merit = m;
   for (int it = 0; it < 40; ++it) {
     res.iterations = it;
     if (m < 1e-16) break;
@@ -170,6 +177,14 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     e = evaluate(p);
     m = merit(e, p);
     if (!std::isfinite(m)) break;
+    if (m < best_merit) {
+      best_merit = m;
+      best_state = p;
+    }
+  }
+  if (!(m <= best_merit)) {
+    p = best_state;
+    e = evaluate(p);
   }
   res.residual = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
   if (kind == PathKind::pressure) res.pressure_error = std::abs(e.P - P_target) / P_target;

@@ -47,7 +47,11 @@ class FrozenNetwork {
  public:
   FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy);
   /// The family of a (relaxed) state: backbone of the true active terms, rattlers and sliders.
-  static FrozenNetwork of_state(const Packing& p);
+  /// Terms whose overlap is below `min_overlap` times the largest overlap carry no force and are
+  /// left out: minimisation leaves a rattler touching its cage with overlaps at the force
+  /// tolerance, and a Newton solve on a network holding them drives them to round-off, where they
+  /// neither carry force nor move (they would open and close at random along the path).
+  static FrozenNetwork of_state(const Packing& p, double min_overlap = 1e-8);
 
   const Network& network() const { return m_network; }
   const FloppyParticles& floppy() const { return m_floppy; }
