@@ -86,6 +86,9 @@ class Engine {
   /// The state of the family at tau, predicted from base and corrected; `correction` (if given)
   /// receives max |q - q_predicted|.
   std::optional<Packing> solve_at(const Point& base, double tau, double* correction = nullptr);
+  /// The family's state at tau, predicted by polynomial extrapolation of the states `history`
+  /// (in path order, the last ones closest to tau; two or three are used) instead of a tangent.
+  std::optional<Packing> solve_extrapolated(const std::vector<const Point*>& history, double tau);
   Point make_point(Packing p);
   bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
   /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
@@ -164,6 +167,33 @@ std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* c
   m_res.corrector_iterations += c.iterations;
   if (!c.converged) return std::nullopt;
   if (correction) *correction = (p.q - predicted).cwiseAbs().maxCoeff();
+  return p;
+}
+
+std::optional<Packing> Engine::solve_extrapolated(const std::vector<const Point*>& history, double tau) {
+  const std::size_t n = std::min<std::size_t>(3, history.size());
+  const Point* const* h = history.data() + history.size() - n;
+  Packing p = h[n - 1]->p;
+  p.q.setZero();
+  p.box.L = 0;
+  p.box.gamma = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    double w = 1;  // Lagrange weight of state a at tau
+    for (std::size_t b = 0; b < n; ++b) {
+      if (b != a) w *= (tau - h[b]->tau) / (h[a]->tau - h[b]->tau);
+    }
+    p.q += w * h[a]->p.q;
+    p.box.L += w * h[a]->p.box.L;
+    p.box.gamma += w * h[a]->p.box.gamma;
+  }
+  if (m_opt.kind == PathKind::gamma) {
+    scale_to_phi(p, tau);
+  } else {
+    p.box.gamma = tau;
+  }
+  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
+  m_res.corrector_iterations += c.iterations;
+  if (!c.converged) return std::nullopt;
   return p;
 }
 
@@ -976,15 +1006,19 @@ PathResult Engine::run(const Packing& start) {
         h = m_opt.max_step;
         continue;
       }
-      // Samples in (cur, nxt]: solved on the family from cur, without test functions (the step
-      // as a whole has been checked for events), so that dense samples cost one corrector each.
+      // Samples in (cur, nxt]: solved on the family, without test functions (the step as a whole
+      // has been checked for events), so that dense samples cost one corrector each; after the
+      // first, each is predicted by extrapolation from the states before it (a 1e-4 step from
+      // its neighbours rather than from cur: the corrector needs one or two iterations).
       // Each is checked against the true energy: a contact that closes and reopens inside the
       // step shows up there, and the step is then retried shorter.
       std::vector<Point> inside;
       bool clean = true;
       for (size_t k = next_sample; k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
         if (std::abs(samples[k] - nxt.tau) <= 1e-14) break;
-        const auto sp = solve_at(cur, samples[k]);
+        std::vector<const Point*> history{&cur};
+        for (const Point& q : inside) history.push_back(&q);
+        const auto sp = history.size() < 2 ? solve_at(cur, samples[k]) : solve_extrapolated(history, samples[k]);
         if (!sp || !balanced(*sp)) {
           clean = false;
           break;

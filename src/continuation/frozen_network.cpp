@@ -139,9 +139,17 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   int stalled = 0;
   Eigen::MatrixXd zero_modes;
   double last_step = std::numeric_limits<double>::infinity();
+  // Without sliders the gauge modes are the two translations, exact null vectors of K (a zero
+  // for the scaling unknown of pressure paths): every step is then one LDLT solve.
+  const bool translations_only = n_zero == 2 && n > 0;
+  if (translations_only) {
+    zero_modes = Eigen::MatrixXd::Zero(n + (kind == PathKind::pressure ? 1 : 0), 2);
+    zero_modes.topRows(n) = m_translations;
+  }
   // The best iterate is kept: next to a fold K is nearly singular, and a Newton step from a state
   // already at the round-off floor can throw it far off.
   Packing best_state = p;
+  FrozenEvaluation best_e = e;
   double best_merit = m;
   for (int it = 0; it < 40; ++it) {
     res.iterations = it;
@@ -149,8 +157,8 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     if (m < 0.5 * best) {
       best = m;
       stalled = 0;
-    } else if (++stalled >= 4) {
-      break;  // at the round-off floor
+    } else if (++stalled >= (m < 1e-13 ? 2 : 4)) {
+      break;  // at the round-off floor (~1e-15 in force units): one step that gains nothing is enough
     }
     const double A = p.box.area();
     const Eigen::MatrixXd K = stability_matrix(p, kind, e, P_target);
@@ -161,7 +169,7 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     // are small (the state, and so its slider modes, hardly moves) they are reused and the step
     // is one LDLT solve in their complement.
     Eigen::MatrixXd step;
-    if (zero_modes.cols() == 0 || !(last_step < 1e-6)) {
+    if (!translations_only && (zero_modes.cols() == 0 || !(last_step < 1e-6))) {
       GaugedSolve sol = gauged_solve(K, rhs, n_zero);
       step = std::move(sol.x);
       zero_modes = std::move(sol.zero_modes);
@@ -180,11 +188,12 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     if (m < best_merit) {
       best_merit = m;
       best_state = p;
+      best_e = e;
     }
   }
   if (!(m <= best_merit)) {
-    p = best_state;
-    e = evaluate(p);
+    p = std::move(best_state);
+    e = std::move(best_e);
   }
   res.residual = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
   if (kind == PathKind::pressure) res.pressure_error = std::abs(e.P - P_target) / P_target;
