@@ -512,9 +512,13 @@ bool Engine::relax_rattlers(Point& pt) {
   fo.energy_tol = U_backbone + 1e-28 * pt.p.N();
   fire_minimize(masked, q, inv_m, fo);
   pt.p.q = q;
-  Eigen::VectorXd g;
-  const double U = f(pt.p.q, g);
-  return U - U_backbone < 1e-26 * pt.p.N() + 1e-14 * U_backbone;
+  // The rattlers fit if their own contacts carry no energy (to overlaps ~1e-14): summed over
+  // those terms alone, not as U - U_backbone, whose round-off (~1e-16 U) allowed 1e-10 overlaps.
+  std::vector<Term> caged;
+  for (Term& t : active_terms(pt.p, find_pair_images(pt.p, 0.0, PairSearch::automatic), false)) {
+    if (rattler[t.key.A] || rattler[t.key.B]) caged.push_back(std::move(t));
+  }
+  return energy(caged) < 1e-28 * pt.p.N();
 }
 
 bool Engine::cage_rattler(Point& cur, const Point& caged) {
@@ -1083,9 +1087,13 @@ PathResult Engine::run(const Packing& start) {
       continue;
     }
     Point ev = ps ? make_point(std::move(*ps)) : cur;
-    // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps
-    // (a rattler that no longer fits is caged at the next accepted step of the new family).
-    relax_rattlers(ev);
+    // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps.
+    // One that no longer fits there was caged before the event: that comes first.
+    if (!relax_rattlers(ev)) {
+      if (!cage_rattler(cur, ev)) break;
+      h = m_opt.max_step;
+      continue;
+    }
     // Other functions at zero there (e.g. the other contacts of a particle becoming a rattler).
     for (const TestFunction& f : ev.tests) {
       if (f.kind == EventKind::instability) continue;

@@ -371,6 +371,7 @@ enum EventChecks : unsigned {
 
 struct EventStats {
   int point = 0, jump = 0, instability = 0, unmatched = 0, bracketed = 0;
+  int caged = 0;               ///< rattlers caged (located by their contacts touching)
   double max_distance = 0;     ///< max estimated |tau* - tau_before|
   double max_boundary = 0;     ///< max margin of a changed term at a point change
   double max_dU_point = 0;     ///< max |dU| / U at point changes
@@ -383,8 +384,8 @@ struct EventStats {
     std::printf("[ measured ] events %s: %d point, %d jump (%d instabilities)", label.c_str(), point, jump,
                 instability);
     if (checks & check_location) {
-      std::printf(" | location: %d bracketed to %.0e, %d unmatched, max distance to root %.1e", bracketed,
-                  kTolLocate, unmatched, max_distance);
+      std::printf(" | location: %d bracketed to %.0e, %d caged rattlers, %d unmatched, max distance to root %.1e",
+                  bracketed, kTolLocate, caged, unmatched, max_distance);
     }
     if (checks & check_classification) {
       std::printf(" | point: max boundary margin %.1e, max |dU|/U %.1e, max |dSigma|/G_a %.1e, min |dG|/G_a "
@@ -518,8 +519,24 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       if (worst < kTolLocate) ++local.bracketed;
       EXPECT_LT(worst, kTolLocate) << where << ": the unjamming is not located (a contact is " << worst
                                    << " from its root)";
+    } else if (!trig && ev.kind == EventKind::contact_close && !ev.added.empty() &&
+               std::all_of(ev.added.begin(), ev.added.end(), [&](const TermState& s) {
+                 return fam.floppy().rattler[s.key.A] || fam.floppy().rattler[s.key.B];
+               })) {
+      // A rattler caged by its neighbours: its contacts are not watched by test functions (the
+      // engine bisects on "the rattler still fits its cage"). Located if every new contact touches
+      // at the event (r - sigma within kTolBoundary, as at point changes); the fresh force balance
+      // above checks that the rattler is not pressed into its cage there.
+      const RawNetwork added_raw = raw_network(Network{ev.added}, before);
+      EXPECT_TRUE(added_raw.ok) << where << ": a caged rattler's new contact does not touch at the event";
+      double worst = 0;
+      for (const TermState& s : added_raw.network.terms) {
+        const Term tm = evaluate_term(before, s.key, Projection::automatic, 0, false);
+        worst = std::max(worst, std::abs(tm.g.r - tm.sigma));
+      }
+      ++local.caged;
+      EXPECT_LT(worst, kTolBoundary) << where << ": a caged rattler's new contact is " << worst << " from touching";
     } else if (!trig) {
-      // e.g. a rattler caged by its neighbours: its contacts are not watched by test functions.
       ++local.unmatched;
       ADD_FAILURE() << where << ": no test function of the event's kind for the changed terms";
     } else {
@@ -604,6 +621,7 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
   st.jump += local.jump;
   st.instability += local.instability;
   st.unmatched += local.unmatched;
+  st.caged += local.caged;
   st.bracketed += local.bracketed;
   st.max_distance = std::max(st.max_distance, local.max_distance);
   st.max_boundary = std::max(st.max_boundary, local.max_boundary);
