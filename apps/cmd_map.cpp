@@ -64,8 +64,10 @@ void add_map(CLI::App& app, const Context& ctx) {
   CLI::App* c = app.add_subcommand("map", "P(phi, gamma) map: jamming line at P0, then compression at every grid gamma");
   c->add_option("CONFIG", o->config, "map recipe (JSON, e.g. maps/n6_circulo_R2.json)")->required();
   c->add_option("-o,--output", o->output, "map file (default: CONFIG with .h5)");
-  c->add_option("--method", o->method, "continuation (default) or brute_force (affine step + FIRE at every point)")
-      ->check(CLI::IsMember({"continuation", "brute_force"}));
+  c->add_option("--method", o->method,
+                 "continuation (default), brute_force (affine step + FIRE + Newton at every point) or "
+                 "brute_force_fire (affine step + FIRE alone, the paper's way)")
+      ->check(CLI::IsMember({"continuation", "brute_force", "brute_force_fire"}));
   c->add_option("--threads", o->threads, "columns computed in parallel (default: the config's, 0 = all cores)");
   c->add_flag("--fresh", o->fresh, "ignore and remove an existing checkpoint instead of resuming");
   c->callback([o, &ctx]() {
@@ -74,8 +76,8 @@ void add_map(CLI::App& app, const Context& ctx) {
     if (o->threads >= 0) cfg.threads = o->threads;
     std::string out = o->output;
     if (out.empty()) out = std::filesystem::path(o->config).replace_extension(".h5").string();
-    if (cfg.method == "brute_force" && o->output.empty()) {
-      out = std::filesystem::path(out).replace_extension("").string() + "_brute_force.h5";
+    if (cfg.method != "continuation" && o->output.empty()) {
+      out = std::filesystem::path(out).replace_extension("").string() + "_" + cfg.method + ".h5";
     }
     require_output_directory(out);
     const std::string dir = out + ".partial";
@@ -108,7 +110,7 @@ void add_map(CLI::App& app, const Context& ctx) {
         ++done;
       }
     }
-    Progress bar(cfg.method == "brute_force" ? "brute force" : "columns", cfg.n_gamma);
+    Progress bar(cfg.method == "continuation" ? "columns" : "brute force", cfg.n_gamma);
     long events = 0;
     compute_columns(cfg, line, phi, todo, [&](int k, MapColumn&& col) {
       write_column_checkpoint(column_checkpoint_path(dir, k), col);

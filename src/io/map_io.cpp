@@ -111,7 +111,9 @@ MapConfig read_map_config(const std::string& path) {
     bad("need phi_min < phi_max < 1");
   }
   if (!(c.phi_below >= 0) || !(c.phi_above > 0)) bad("phi_below must be >= 0 and phi_above > 0");
-  if (c.method != "continuation" && c.method != "brute_force") bad("method must be continuation or brute_force");
+  if (c.method != "continuation" && c.method != "brute_force" && c.method != "brute_force_fire") {
+    bad("method must be continuation, brute_force or brute_force_fire");
+  }
   if (c.threads < 0) bad("threads must be >= 0");
   return c;
 }

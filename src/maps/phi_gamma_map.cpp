@@ -49,7 +49,9 @@ bool unjammed_at(const PathResult& path, double phi) {
   return false;
 }
 
-MapColumn brute_force_column(const JammingLine& line, int k, const Eigen::VectorXd& phi) {
+MapColumn brute_force_column(const JammingLine& line, int k, const Eigen::VectorXd& phi, bool newton) {
+  RelaxOptions ro;
+  ro.use_newton = newton;
   MapColumn c;
   c.P = Eigen::VectorXd::Constant(phi.size(), kNaN);
   c.signature.assign(phi.size(), "");
@@ -60,7 +62,7 @@ MapColumn brute_force_column(const JammingLine& line, int k, const Eigen::Vector
       continue;
     }
     scale_to_phi(p, phi[j]);
-    const RelaxResult rr = relax(p);
+    const RelaxResult rr = relax(p, ro);
     if (!rr.converged) {
       c.message = "relaxation failed at phi = " + std::to_string(phi[j]) + ": " + rr.message;
       break;
@@ -129,7 +131,9 @@ MapColumn compute_column(const MapConfig& cfg, const JammingLine& line, int k, c
     c.message = "no state on the jamming line at this strain";
     return c;
   }
-  if (cfg.method == "brute_force") return brute_force_column(line, k, phi);
+  if (cfg.method == "brute_force" || cfg.method == "brute_force_fire") {
+    return brute_force_column(line, k, phi, cfg.method == "brute_force");
+  }
   MapColumn c;
   c.P = Eigen::VectorXd::Constant(phi.size(), kNaN);
   c.signature.assign(phi.size(), "");

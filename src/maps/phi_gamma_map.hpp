@@ -28,7 +28,10 @@ struct MapConfig {
   double phi_min = std::numeric_limits<double>::quiet_NaN();
   double phi_max = std::numeric_limits<double>::quiet_NaN();
   double phi_below = 0.005, phi_above = 0.04;
-  std::string method = "continuation";  ///< or "brute_force": affine step + FIRE at every point
+  /// "continuation", or brute force from the previous grid point: "brute_force" (affine step,
+  /// FIRE, Newton) or "brute_force_fire" (affine step, FIRE alone to max |force| < 1e-14: the
+  /// paper's way).
+  std::string method = "continuation";
   int threads = 0;                      ///< columns in parallel; 0: hardware concurrency
 };
 

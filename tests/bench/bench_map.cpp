@@ -1,14 +1,16 @@
 // Issue 5, acceptance 4 (informative, not a test): time of the default N = 6 map on one core and
-// its ratio to the brute-force mode (affine step + FIRE at every grid point) on the same grid,
-// measured in one run. No checkpoints or files: the time is the computation only.
-// Usage: bench_map [CONFIG=maps/n6_circulo_R2.json] [brute_stride=20]. Brute force costs ~1 s per
-// column of 401 points, so by default it is timed on every brute_stride-th column (both methods
-// are timed on that subset too, and the full-grid brute-force time is that subset's per-column
-// time times the number of columns; brute_stride = 1 times the whole grid).
+// its ratio to the brute-force modes (affine step + FIRE at every grid point, with and without a
+// Newton polish) on the same grid, measured in one run. No checkpoints or files: the time is the computation only.
+// Usage: bench_map [CONFIG=maps/n6_circulo_R2.json] [brute_stride=20] [fire_stride=100]. Brute
+// force ("brute_force": FIRE + Newton; "brute_force_fire": FIRE alone, the paper's way) is timed on
+// every brute_stride-th / fire_stride-th column; the full-grid brute-force time is that subset's
+// per-column time times the number of columns (stride 1 times the whole grid), and the
+// continuation is also reported on the same subset.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/map_io.hpp"
@@ -24,6 +26,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 int main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1] : "maps/n6_circulo_R2.json";
   const int stride = argc > 2 ? std::atoi(argv[2]) : 20;
+  const int fire_stride = argc > 3 ? std::atoi(argv[3]) : 100;
   MapConfig cfg;
   try {
     cfg = read_map_config(path);
@@ -31,8 +34,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  if (stride < 1) {
-    std::fprintf(stderr, "error: brute_stride must be >= 1\n");
+  if (stride < 1 || fire_stride < 1) {
+    std::fprintf(stderr, "error: brute_stride and fire_stride must be >= 1\n");
     return 1;
   }
   const Eigen::VectorXd gamma = Eigen::VectorXd::LinSpaced(cfg.n_gamma, 0.0, cfg.gamma_max);
@@ -52,27 +55,31 @@ int main(int argc, char** argv) {
   }
   const double t_cont = t_line + since(t1);
 
-  // Brute force on the subset.
-  cfg.method = "brute_force";
-  double t_brute_subset = 0, t_cont_subset = 0;
-  int n_subset = 0;
-  for (int k = 0; k < cfg.n_gamma; k += stride) {
-    const Clock::time_point tk = Clock::now();
-    compute_column(cfg, line, k, phi);
-    t_brute_subset += since(tk);
-    t_cont_subset += t_col[k];
-    ++n_subset;
-    std::fprintf(stderr, "\rbrute force: %d columns, %.1f s", n_subset, t_brute_subset);
-  }
-  std::fprintf(stderr, "\n");
-  const double t_brute = t_brute_subset / n_subset * cfg.n_gamma;
+  // Brute force on subsets: FIRE + Newton on every stride-th column, FIRE alone (the paper's
+  // way, much slower) on every (fire_stride)-th.
+  const double t_line_cont = t_cont;
   std::printf("map %s: N = %d, R = %g, %d x %d grid, one thread\n", cfg.name.c_str(), cfg.N, cfg.R, cfg.n_gamma,
               cfg.n_phi);
   std::printf("  continuation: %.2f s (jamming line %.2f s, columns %.2f s)\n", t_cont, t_line, t_cont - t_line);
-  std::printf("  brute force on %d columns (every %d-th): %.2f s; continuation on the same columns: %.2f s "
-              "(ratio %.1f)\n",
-              n_subset, stride, t_brute_subset, t_cont_subset, t_brute_subset / t_cont_subset);
-  std::printf("  brute force, whole grid%s: %.1f s; ratio to the continuation map (jamming line included): %.1f\n",
-              stride > 1 ? " (per-column time of the subset x columns)" : "", t_brute, t_brute / t_cont);
+  for (const auto& [method, every] : {std::pair<std::string, int>{"brute_force", stride}, {"brute_force_fire", fire_stride}}) {
+    cfg.method = method;
+    double t_brute_subset = 0, t_cont_subset = 0;
+    int n_subset = 0;
+    for (int k = 0; k < cfg.n_gamma; k += every) {
+      const Clock::time_point tk = Clock::now();
+      compute_column(cfg, line, k, phi);
+      t_brute_subset += since(tk);
+      t_cont_subset += t_col[k];
+      ++n_subset;
+      std::fprintf(stderr, "\r%s: %d columns, %.1f s", method.c_str(), n_subset, t_brute_subset);
+    }
+    std::fprintf(stderr, "\n");
+    const double t_brute = t_brute_subset / n_subset * cfg.n_gamma;
+    std::printf("  %s on %d columns (every %d-th): %.2f s; continuation on the same columns: %.2f s (ratio %.1f)\n",
+                method.c_str(), n_subset, every, t_brute_subset, t_cont_subset, t_brute_subset / t_cont_subset);
+    std::printf("  %s, whole grid%s: %.1f s; ratio to the continuation map (jamming line included): %.1f\n",
+                method.c_str(), every > 1 ? " (per-column time of the subset x columns)" : "", t_brute,
+                t_brute / t_line_cont);
+  }
   return 0;
 }

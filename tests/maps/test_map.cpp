@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "maps/phi_gamma_map.hpp"
 
@@ -40,7 +41,7 @@ Built build_line(double R) {
 /// its first jump change and more than one grid step away from every event of the column. Above
 /// a jump the two protocols may relax into different minima (the landing basin depends on where
 /// the relaxation starts), so they are not compared there.
-void compare_methods(double R) {
+void compare_methods(double R, const std::string& brute_force) {
   const Built b = build_line(R);
   ASSERT_TRUE(b.line.path.completed) << b.line.path.message;
   const double dphi = b.phi[1] - b.phi[0];
@@ -48,7 +49,7 @@ void compare_methods(double R) {
   double worst = 0;
   for (int k = 0; k < b.cfg.n_gamma; ++k) {
     MapConfig cc = b.cfg, bf = b.cfg;
-    bf.method = "brute_force";
+    bf.method = brute_force;
     const MapColumn c = compute_column(cc, b.line, k, b.phi);
     const MapColumn f = compute_column(bf, b.line, k, b.phi);
     double first_jump = INFINITY;
@@ -75,13 +76,16 @@ void compare_methods(double R) {
       EXPECT_EQ(c.signature[j], f.signature[j]) << "gamma " << b.gamma[k] << " phi " << b.phi[j];
     }
   }
-  std::printf("[ measured ] R %.1f: %d grid points compared, %d excluded (near events / above jumps), worst rel %.2e\n",
-              R, compared, excluded, worst);
+  std::printf("[ measured ] R %.1f vs %s: %d grid points compared, %d excluded (near events / above jumps), worst rel %.2e\n",
+              R, brute_force.c_str(), compared, excluded, worst);
   EXPECT_GT(compared, b.cfg.n_gamma * b.cfg.n_phi / 4);
 }
 
-TEST(Map, ContinuationMatchesBruteForceDisks) { compare_methods(1.0); }
-TEST(Map, ContinuationMatchesBruteForceCirculoLines) { compare_methods(2.0); }
+TEST(Map, ContinuationMatchesBruteForceDisks) { compare_methods(1.0, "brute_force"); }
+TEST(Map, ContinuationMatchesBruteForceCirculoLines) { compare_methods(2.0, "brute_force"); }
+// The paper's way: FIRE alone (to max |force| < 1e-14) at every grid point.
+TEST(Map, ContinuationMatchesFireOnlyBruteForceDisks) { compare_methods(1.0, "brute_force_fire"); }
+TEST(Map, ContinuationMatchesFireOnlyBruteForceCirculoLines) { compare_methods(2.0, "brute_force_fire"); }
 
 /// The jamming line is continuous within a family (phi changes by O(grid step * dphi/dgamma))
 /// and every discontinuity is at a jump change; every family on the line has a class.
