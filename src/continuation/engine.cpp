@@ -2,6 +2,7 @@
 #include "continuation/engine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -89,6 +90,10 @@ class Engine {
   /// The family's state at tau, predicted by polynomial extrapolation of the states `history`
   /// (in path order, the last ones closest to tau; two or three are used) instead of a tangent.
   std::optional<Packing> solve_extrapolated(const std::vector<const Point*>& history, double tau);
+  /// Samples at `taus` (inside the accepted step cur -> nxt) by polynomial interpolation; see
+  /// EngineOptions::interpolate_samples. False if that is not possible or not accurate enough.
+  bool interpolated_samples(const Point& cur, const Point& nxt, const std::vector<double>& taus,
+                            std::vector<Sample>& out);
   Point make_point(Packing p);
   bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
   /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
@@ -195,6 +200,79 @@ std::optional<Packing> Engine::solve_extrapolated(const std::vector<const Point*
   m_res.corrector_iterations += c.iterations;
   if (!c.converged) return std::nullopt;
   return p;
+}
+
+bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std::vector<double>& taus,
+                                  std::vector<Sample>& out) {
+  if (!m_opt.interpolate_samples || m_opt.kind != PathKind::gamma || m_opt.detail != SampleDetail::basic ||
+      m_opt.keep_sample_states || m_fam->floppy().n_rattlers > 0) {
+    return false;
+  }
+  constexpr int n = 9;  // degree 8: on N = 6 compressions the checks agree to 1e-12 .. 1e-15
+  if (taus.size() < 2 * n) return false;  // solving them costs less
+  std::array<double, n> t{}, P{}, U{}, S{};
+  const double a = cur.tau, b = nxt.tau;
+  for (int i = 0; i < n; ++i) t[i] = a + (b - a) * 0.5 * (1 - std::cos(M_PI * i / (n - 1)));
+  t[0] = a;
+  t[n - 1] = b;
+  std::vector<Point> nodes;
+  nodes.reserve(n);
+  std::vector<const Point*> history{&cur};
+  auto solve = [&](double tau) -> std::optional<Point> {
+    const auto sp = history.size() < 2 ? solve_at(cur, tau) : solve_extrapolated(history, tau);
+    if (!sp || !balanced(*sp)) return std::nullopt;
+    return light_point(*sp, tau);
+  };
+  for (int i = 1; i + 1 < n; ++i) {
+    std::optional<Point> node = solve(t[i]);
+    if (!node) return false;
+    nodes.push_back(std::move(*node));
+    history.push_back(&nodes.back());
+  }
+  for (int i = 0; i < n; ++i) {
+    const FrozenEvaluation& e = i == 0 ? cur.e : i == n - 1 ? nxt.e : nodes[i - 1].e;
+    P[i] = e.P;
+    U[i] = e.U;
+    S[i] = e.Sigma;
+  }
+  auto lagrange = [&](const std::array<double, n>& y, double x) {
+    double v = 0;
+    for (int i = 0; i < n; ++i) {
+      double w = 1;
+      for (int j = 0; j < n; ++j) {
+        if (j != i) w *= (x - t[j]) / (t[i] - t[j]);
+      }
+      v += w * y[i];
+    }
+    return v;
+  };
+  // Check at the samples nearest the middles of the first two node intervals (the interpolation
+  // error on these nodes is largest near the ends), solved from the neighbouring nodes.
+  const double tol = 1e-10;
+  const double S_scale = std::max(*std::max_element(S.begin(), S.end()), -*std::min_element(S.begin(), S.end()));
+  for (int i = 0; i < 2; ++i) {
+    const double mid = 0.5 * (t[i] + t[i + 1]);
+    const double tau = *std::min_element(taus.begin(), taus.end(), [&](double x, double y) {
+      return std::abs(x - mid) < std::abs(y - mid);
+    });
+    history.assign({&cur, &nodes[0], &nodes[1]});
+    const std::optional<Point> check = solve(tau);
+    if (!check) return false;
+    if (std::abs(lagrange(P, tau) - check->e.P) > tol * std::abs(check->e.P) ||
+        std::abs(lagrange(U, tau) - check->e.U) > tol * std::abs(check->e.U) ||
+        std::abs(lagrange(S, tau) - check->e.Sigma) > tol * S_scale) {
+      return false;
+    }
+  }
+  Sample s = sample(cur, *m_fam);  // gamma, contacts, rattlers (the family's); NaN moduli
+  for (double tau : taus) {
+    s.phi = tau;
+    s.P = lagrange(P, tau);
+    s.U = lagrange(U, tau);
+    s.Sigma = lagrange(S, tau);
+    out.push_back(s);
+  }
+  return true;
 }
 
 Point Engine::make_point(Packing p) {
@@ -1016,9 +1094,19 @@ PathResult Engine::run(const Packing& start) {
       // its neighbours rather than from cur: the corrector needs one or two iterations).
       // Each is checked against the true energy: a contact that closes and reopens inside the
       // step shows up there, and the step is then retried shorter.
+      std::vector<double> taus;
+      for (size_t k = next_sample; k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
+        if (std::abs(samples[k] - nxt.tau) > 1e-14) taus.push_back(samples[k]);
+      }
+      std::vector<Sample> dense;
       std::vector<Point> inside;
       bool clean = true;
-      for (size_t k = next_sample; k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
+      if (interpolated_samples(cur, nxt, taus, dense)) {
+        for (Sample& s : dense) m_res.families.back().samples.push_back(std::move(s));
+        next_sample += taus.size();
+        taus.clear();  // nothing left to solve
+      }
+      for (size_t k = next_sample; !taus.empty() && k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
         if (std::abs(samples[k] - nxt.tau) <= 1e-14) break;
         std::vector<const Point*> history{&cur};
         for (const Point& q : inside) history.push_back(&q);

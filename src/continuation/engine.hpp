@@ -30,6 +30,11 @@ struct EngineOptions {
   bool sample_family_ends = true;        ///< sample at the start and end of every family
   SampleDetail detail = SampleDetail::moduli;
   bool keep_sample_states = false;  ///< also store the packing of every sample (FamilyRecord)
+  /// Gamma paths with basic detail and no sample states: where a step holds many samples (>= 18),
+  /// P, U and Sigma at them come from the degree-8 polynomial through nine solved states of the
+  /// step (its ends and seven Chebyshev-Lobatto nodes), used only if it matches two more solved
+  /// samples to 1e-10 relative; otherwise every sample is solved. (The map's compressions.)
+  bool interpolate_samples = false;
   bool family_curvature = true;  ///< d2phi/dgamma2 of every family (stencil near its middle)
   double max_step = 1e-2;        ///< largest step in tau
   double min_step = 1e-14;       ///< below this a failing corrector ends the family (instability)

@@ -149,6 +149,7 @@ MapColumn compute_column(const MapConfig& cfg, const JammingLine& line, int k, c
   }
   eo.detail = SampleDetail::basic;
   eo.family_curvature = false;
+  eo.interpolate_samples = true;
   c.path = follow_path(line.states[k], eo);
   // A jump change can unjam the packing (the new state's phi_J lies above the current phi): it is
   // unjammed (P = 0) until compression jams it again at P_0, where the path goes on.
