@@ -504,21 +504,24 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       }
     }
     const bool unjamming = r.unjammed && ev.family_after < 0 && !ev.point;
-    if (!(checks & check_location)) {
-      // location not checked here
-    } else if (unjamming && ev.kind == EventKind::contact_open) {
-      // Unjamming on a fixed-phi path: every contact opens at once where lambda_min touches zero,
-      // a bifurcation (the corrector may continue on another branch past it), so the location is
-      // checked by the linear distance of every contact to its root: value / |rate| < 1e-10.
-      double worst = 0;
+    // Unjamming on a fixed-phi path where every contact opens at once (lambda_min touches zero, a
+    // bifurcation: the corrector may continue on another branch past it): located if every
+    // contact is within 1e-10 of its root, value / |rate|. An unjamming that follows one contact
+    // opening (the new network is unstable and relaxes to an unjammed state) is checked like
+    // every other event.
+    double all_open = std::numeric_limits<double>::infinity();
+    if (unjamming && ev.kind == EventKind::contact_open) {
+      all_open = 0;
       for (const TestFunction& f : tests) {
         if (f.kind != EventKind::contact_open || !f.has_rate || f.rate == 0) continue;
-        worst = std::max(worst, std::abs(f.value) / std::abs(f.rate));
+        all_open = std::max(all_open, std::abs(f.value) / std::abs(f.rate));
       }
-      local.max_distance = std::max(local.max_distance, worst);
-      if (worst < kTolLocate) ++local.bracketed;
-      EXPECT_LT(worst, kTolLocate) << where << ": the unjamming is not located (a contact is " << worst
-                                   << " from its root)";
+    }
+    if (!(checks & check_location)) {
+      // location not checked here
+    } else if (all_open < kTolLocate) {
+      local.max_distance = std::max(local.max_distance, all_open);
+      ++local.bracketed;
     } else if (!trig && ev.kind == EventKind::contact_close && !ev.added.empty() &&
                std::all_of(ev.added.begin(), ev.added.end(), [&](const TermState& s) {
                  return fam.floppy().rattler[s.key.A] || fam.floppy().rattler[s.key.B];
