@@ -437,6 +437,7 @@ def draw_map(ax, cax, m, decades=6.0):
             if cls in seen:
                 handles.append(Line2D([], [], label=names[cls], **FAMILY_STYLES[cls]))
     changes = set()
+    big = []  # (gamma, phi) of the big event markers, which the legend should not hide
     # Map files store packings only for the events of the jamming line: those get the big markers;
     # the many events of the compression columns are drawn as small dots (same colours).
     line_only = any(ev["before"] is not None for ev in m["events"])
@@ -449,6 +450,7 @@ def draw_map(ax, cax, m, decades=6.0):
                     alpha=0.6, zorder=3)
             continue
         changes.add(ev["change"])
+        big.append((ev["gamma"], ev["phi"]))
         after = (ev["gamma_after"], ev["phi_after"])
         if ev["change"] == "jump" and np.all(np.isfinite(after)):  # arrow to the state after
             ax.annotate("", xy=after, xytext=(ev["gamma"], ev["phi"]),
@@ -464,20 +466,33 @@ def draw_map(ax, cax, m, decades=6.0):
     ax.set_ylim(pe.min(), pe.max())
     ax.tick_params(direction="in", top=True, right=True)
     if handles:
-        ax.legend(handles=handles, loc=emptiest_corner(P), fontsize=7, frameon=True,
+        ax.legend(handles=handles, loc=emptiest_corner(P, big, ge, pe), fontsize=7, frameon=True,
                   framealpha=0.9, edgecolor="0.7", handlelength=2.4, borderaxespad=0.4)
 
 
-def emptiest_corner(P):
-    """Legend position: the corner of the map with most unjammed (white) cells, lower corners
-    first on ties (the unjammed region lies below the jamming line)."""
+def emptiest_corner(P, markers=(), ge=None, pe=None):
+    """Legend position: the corner of the map (45 % of gamma x 30 % of phi) that hides the fewest
+    event markers, then the one with most unjammed (white) cells, lower corners first on ties
+    (the unjammed region lies below the jamming line)."""
     ng, nphi = P.shape
     bg, bp = max(1, int(0.45 * ng)), max(1, int(0.3 * nphi))
 
     def empty(block):
         return np.mean(~(np.isfinite(block) & (block > 0)))
-    corners = {"lower left": empty(P[:bg, :bp]), "lower right": empty(P[-bg:, :bp]),
-               "upper left": empty(P[:bg, -bp:]), "upper right": empty(P[-bg:, -bp:])}
+
+    def hidden(right, top):
+        if ge is None or pe is None:
+            return 0
+        n = 0
+        for g, f in markers:
+            x = (g - ge.min()) / (ge.max() - ge.min())
+            y = (f - pe.min()) / (pe.max() - pe.min())
+            n += (x >= 0.55 if right else x <= 0.45) and (y >= 0.7 if top else y <= 0.3)
+        return n
+    corners = {"lower left": (-hidden(False, False), empty(P[:bg, :bp])),
+               "lower right": (-hidden(True, False), empty(P[-bg:, :bp])),
+               "upper left": (-hidden(False, True), empty(P[:bg, -bp:])),
+               "upper right": (-hidden(True, True), empty(P[-bg:, -bp:]))}
     return max(corners, key=corners.get)
 
 
