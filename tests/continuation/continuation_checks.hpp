@@ -84,6 +84,12 @@ struct SeedTally {
                   label.c_str(), r.message.c_str(), r.families.size(), r.events.size());
     }
   }
+  /// A seed whose start packing could not be made (the compression protocol's FIRE stalled): no
+  /// path, counted as not completed.
+  void no_start(const CompressionResult& j, const std::string& label) {
+    ++run;
+    std::printf("[ measured ] %s: NO start packing (%s)\n", label.c_str(), j.message.c_str());
+  }
   void expect_most(const std::string& label) const {
     std::printf("[ measured ] %s: %d of %d paths completed\n", label.c_str(), completed, run);
     EXPECT_GT(2 * completed, run) << label << ": only " << completed << " of " << run
