@@ -33,6 +33,7 @@ add_library(phigamma_core
   protocols/initial_condition.cpp
   protocols/compression.cpp
   analysis/linear_fit.cpp
+  analysis/scaling_fit.cpp
   continuation/path.cpp
   continuation/records.cpp
   continuation/frozen_network.cpp
