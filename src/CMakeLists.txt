@@ -34,6 +34,7 @@ add_library(phigamma_core
   protocols/compression.cpp
   analysis/linear_fit.cpp
   analysis/scaling_fit.cpp
+  ensemble/modulus_split.cpp
   continuation/path.cpp
   continuation/records.cpp
   continuation/frozen_network.cpp

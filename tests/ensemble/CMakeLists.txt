@@ -1,0 +1,2 @@
+# Tests of src/ensemble (issue 6).
+phigamma_test(test_ensemble_modulus_split test_modulus_split.cpp)
