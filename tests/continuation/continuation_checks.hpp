@@ -477,7 +477,9 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       }
     }
     if (ev.point && (checks & check_classification)) {
-      // Every term a point change adds, removes or retypes is at its boundary there.
+      // Every term a point change adds, removes or retypes is at its boundary there: within
+      // kTolBoundary, or within kTolLocate in tau at its rate (terms that join an event at a root
+      // up to 1e-10 away; a type change moves s* at rates ~10).
       auto at_boundary = [&](const std::vector<TermState>& v, bool projection) {
         const RawNetwork changed_raw = raw_network(Network{v}, before);
         EXPECT_TRUE(changed_raw.ok) << where << ": a changed term does not touch at the event";
@@ -485,8 +487,14 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
           const Term tm = evaluate_term(before, s.key, Projection::automatic, 0, false);
           const double margin = projection ? std::abs(std::abs(tm.g.s_star) - before.half_length[s.key.A])
                                            : std::abs(tm.g.r - tm.sigma);
+          double rate = 0;
+          for (const TestFunction& f : tests) {
+            if (f.key == s.key && f.has_rate && (f.kind == EventKind::type_change) == projection) {
+              rate = std::max(rate, std::abs(f.rate));
+            }
+          }
           local.max_boundary = std::max(local.max_boundary, margin);
-          EXPECT_LT(margin, kTolBoundary) << where << ": changed term " << s.key.A << ">" << s.key.B << ":"
+          EXPECT_LT(margin, kTolBoundary + kTolLocate * rate) << where << ": changed term " << s.key.A << ">" << s.key.B << ":"
                                           << s.key.a << (projection ? " has |s*| - l = " : " has r - sigma = ")
                                           << margin << " at the event";
         }
