@@ -836,6 +836,18 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
         }
       }
     }
+    // Terms that leave the network without reaching their boundary - the other contacts of a
+    // particle that becomes a rattler when one of its contacts opens - still carry force: the
+    // state is not balanced on the new network, so this is no point change.
+    {
+      std::map<TermKey, char> kept;
+      for (const TermState& t : fam2->network().terms) kept[t.key] = 1;
+      double largest = 0;
+      for (const Term& t : ev.e.terms) largest = std::max(largest, t.sigma - t.g.r);
+      for (const Term& t : ev.e.terms) {
+        if (!kept.count(t.key) && t.sigma - t.g.r > 1e-8 * largest) consistent = false;
+      }
+    }
     point = stab > 1e-12 && consistent;
   }
 
