@@ -87,6 +87,9 @@ class Engine {
   /// The state of the family at tau, predicted from base and corrected; `correction` (if given)
   /// receives max |q - q_predicted|.
   std::optional<Packing> solve_at(const Point& base, double tau, double* correction = nullptr);
+  /// The corrector from the predicted state p, with the path parameter set to tau exactly;
+  /// `correction`: how far it moved the state.
+  std::optional<Packing> correct_at(Packing p, double tau, double* correction = nullptr);
   /// The family's state at tau, predicted by polynomial extrapolation of the states `history`
   /// (in path order, the last ones closest to tau; two or three are used) instead of a tangent.
   std::optional<Packing> solve_extrapolated(const std::vector<const Point*>& history, double tau);
@@ -162,6 +165,10 @@ class Engine {
 std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* correction) {
   Packing p = base.p;
   FrozenNetwork::predict(p, m_opt.kind, base.t, tau - base.tau);
+  return correct_at(std::move(p), tau, correction);
+}
+
+std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correction) {
   if (m_opt.kind == PathKind::gamma) {
     scale_to_phi(p, tau);
   } else {
@@ -191,15 +198,7 @@ std::optional<Packing> Engine::solve_extrapolated(const std::vector<const Point*
     p.box.L += w * h[a]->p.box.L;
     p.box.gamma += w * h[a]->p.box.gamma;
   }
-  if (m_opt.kind == PathKind::gamma) {
-    scale_to_phi(p, tau);
-  } else {
-    p.box.gamma = tau;
-  }
-  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
-  m_res.corrector_iterations += c.iterations;
-  if (!c.converged) return std::nullopt;
-  return p;
+  return correct_at(std::move(p), tau);
 }
 
 bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std::vector<double>& taus,
