@@ -30,6 +30,15 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/// Weight of node a in the Lagrange polynomial through the nodes t[0..n) at x.
+double lagrange_weight(const double* t, std::size_t n, std::size_t a, double x) {
+  double w = 1;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (b != a) w *= (x - t[b]) / (t[a] - t[b]);
+  }
+  return w;
+}
+
 /// A corrected state of the current family with everything the step logic needs.
 struct Point {
   Packing p;
@@ -93,6 +102,10 @@ class Engine {
   /// The family's state at tau, predicted by polynomial extrapolation of the states `history`
   /// (in path order, the last ones closest to tau; two or three are used) instead of a tangent.
   std::optional<Packing> solve_extrapolated(const std::vector<const Point*>& history, double tau);
+  /// A sample state at tau (no tangent, no test functions): predicted from the single state of
+  /// `history` by its tangent, or by extrapolation from several; nothing if the corrector fails
+  /// or the state is not balanced with the true energy (a contact closed on the way).
+  std::optional<Point> solve_sample(const std::vector<const Point*>& history, double tau);
   /// Samples at `taus` (inside the accepted step cur -> nxt) by polynomial interpolation; see
   /// EngineOptions::interpolate_samples. False if that is not possible or not accurate enough.
   bool interpolated_samples(const Point& cur, const Point& nxt, const std::vector<double>& taus,
@@ -185,20 +198,25 @@ std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correct
 std::optional<Packing> Engine::solve_extrapolated(const std::vector<const Point*>& history, double tau) {
   const std::size_t n = std::min<std::size_t>(3, history.size());
   const Point* const* h = history.data() + history.size() - n;
+  std::array<double, 3> t{};
+  for (std::size_t a = 0; a < n; ++a) t[a] = h[a]->tau;
   Packing p = h[n - 1]->p;
   p.q.setZero();
   p.box.L = 0;
   p.box.gamma = 0;
   for (std::size_t a = 0; a < n; ++a) {
-    double w = 1;  // Lagrange weight of state a at tau
-    for (std::size_t b = 0; b < n; ++b) {
-      if (b != a) w *= (tau - h[b]->tau) / (h[a]->tau - h[b]->tau);
-    }
+    const double w = lagrange_weight(t.data(), n, a, tau);
     p.q += w * h[a]->p.q;
     p.box.L += w * h[a]->p.box.L;
     p.box.gamma += w * h[a]->p.box.gamma;
   }
   return correct_at(std::move(p), tau);
+}
+
+std::optional<Point> Engine::solve_sample(const std::vector<const Point*>& history, double tau) {
+  const auto sp = history.size() < 2 ? solve_at(*history.back(), tau) : solve_extrapolated(history, tau);
+  if (!sp || !balanced(*sp)) return std::nullopt;
+  return light_point(*sp, tau);
 }
 
 bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std::vector<double>& taus,
@@ -217,13 +235,8 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
   std::vector<Point> nodes;
   nodes.reserve(n);
   std::vector<const Point*> history{&cur};
-  auto solve = [&](double tau) -> std::optional<Point> {
-    const auto sp = history.size() < 2 ? solve_at(cur, tau) : solve_extrapolated(history, tau);
-    if (!sp || !balanced(*sp)) return std::nullopt;
-    return light_point(*sp, tau);
-  };
   for (int i = 1; i + 1 < n; ++i) {
-    std::optional<Point> node = solve(t[i]);
+    std::optional<Point> node = solve_sample(history, t[i]);
     if (!node) return false;
     nodes.push_back(std::move(*node));
     history.push_back(&nodes.back());
@@ -236,13 +249,7 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
   }
   auto lagrange = [&](const std::array<double, n>& y, double x) {
     double v = 0;
-    for (int i = 0; i < n; ++i) {
-      double w = 1;
-      for (int j = 0; j < n; ++j) {
-        if (j != i) w *= (x - t[j]) / (t[i] - t[j]);
-      }
-      v += w * y[i];
-    }
+    for (int i = 0; i < n; ++i) v += lagrange_weight(t.data(), n, i, x) * y[i];
     return v;
   };
   // Check at the samples nearest the middles of the first two node intervals (the interpolation
@@ -255,7 +262,7 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
       return std::abs(x - mid) < std::abs(y - mid);
     });
     history.assign({&cur, &nodes[0], &nodes[1]});
-    const std::optional<Point> check = solve(tau);
+    const std::optional<Point> check = solve_sample(history, tau);
     if (!check) return false;
     if (std::abs(lagrange(P, tau) - check->e.P) > tol * std::abs(check->e.P) ||
         std::abs(lagrange(U, tau) - check->e.U) > tol * std::abs(check->e.U) ||
@@ -844,7 +851,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
       double largest = 0;
       for (const Term& t : ev.e.terms) largest = std::max(largest, t.sigma - t.g.r);
       for (const Term& t : ev.e.terms) {
-        if (!kept.count(t.key) && t.sigma - t.g.r > 1e-8 * largest) consistent = false;
+        if (!kept.count(t.key) && t.sigma - t.g.r > FrozenNetwork::kForceFreeOverlap * largest) consistent = false;
       }
     }
     point = stab > 1e-12 && consistent;
@@ -1117,16 +1124,16 @@ PathResult Engine::run(const Packing& start) {
         next_sample += taus.size();
         taus.clear();  // nothing left to solve
       }
-      for (size_t k = next_sample; !taus.empty() && k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
-        if (std::abs(samples[k] - nxt.tau) <= 1e-14) break;
-        std::vector<const Point*> history{&cur};
-        for (const Point& q : inside) history.push_back(&q);
-        const auto sp = history.size() < 2 ? solve_at(cur, samples[k]) : solve_extrapolated(history, samples[k]);
-        if (!sp || !balanced(*sp)) {
+      inside.reserve(taus.size());  // the history points into it
+      std::vector<const Point*> history{&cur};
+      for (double tau : taus) {
+        std::optional<Point> sp = solve_sample(history, tau);
+        if (!sp) {
           clean = false;
           break;
         }
-        inside.push_back(light_point(*sp, samples[k]));
+        inside.push_back(std::move(*sp));
+        history.push_back(&inside.back());
       }
       if (!clean) {
         ++m_res.rejected_steps;

@@ -51,7 +51,9 @@ class FrozenNetwork {
   /// left out: minimisation leaves a rattler touching its cage with overlaps at the force
   /// tolerance, and a Newton solve on a network holding them drives them to round-off, where they
   /// neither carry force nor move (they would open and close at random along the path).
-  static FrozenNetwork of_state(const Packing& p, double min_overlap = 1e-8);
+  static FrozenNetwork of_state(const Packing& p, double min_overlap = kForceFreeOverlap);
+  /// Overlaps below this fraction of the largest overlap of a state count as carrying no force.
+  static constexpr double kForceFreeOverlap = 1e-8;
 
   const Network& network() const { return m_network; }
   const FloppyParticles& floppy() const { return m_floppy; }
