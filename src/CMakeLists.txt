@@ -42,6 +42,7 @@ add_library(phigamma_core
   continuation/stress_dilatancy.cpp
   continuation/engine.cpp
   continuation/stepper.cpp
+  continuation/compression_path.cpp
   maps/phi_gamma_map.cpp
 )
 target_include_directories(phigamma_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}

@@ -5,6 +5,7 @@ add_library(phigamma_io
   provenance.cpp
   packing_io.cpp
   family_io.cpp
+  json_config.cpp
   map_io.cpp
   json_report.cpp
   progress.cpp

@@ -1,27 +1,16 @@
 // Map recipes, map files and resume checkpoints.
 #include "io/map_io.hpp"
 
-#include <fstream>
-#include <set>
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
 #include "io/family_io.hpp"
 #include "io/h5_util.hpp"
+#include "io/json_config.hpp"
 #include "io/packing_io.hpp"
 
 namespace phigamma {
 namespace {
-
-template <class T>
-T get(const nlohmann::json& j, const char* key, T fallback) {
-  if (!j.contains(key) || j[key].is_null()) return fallback;
-  try {
-    return j[key].get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error(std::string("map config: '") + key + "' has the wrong type");
-  }
-}
 
 void write_packing_rows(const H5::Group& g, const std::vector<Packing>& states, const std::vector<int>& family) {
   // One row per grid gamma; rows without a state (family -1) are NaN.
@@ -71,37 +60,25 @@ void write_line_table(const H5::Group& g, const JammingLine& line) {
 }  // namespace
 
 MapConfig read_map_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open map config '" + path + "'");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("map config '" + path + "' is not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw std::runtime_error("map config '" + path + "' must be a JSON object");
-  static const std::set<std::string> known = {"name", "N", "R", "seed", "P0", "gamma_max", "n_gamma", "n_phi",
-                                              "phi_min", "phi_max", "phi_below", "phi_above", "method",
-                                              "threads", "comment"};
-  for (const auto& [k, v] : j.items()) {
-    if (!known.count(k)) throw std::runtime_error("map config '" + path + "': unknown key '" + k + "'");
-  }
+  const JsonConfig j(path, "map config",
+                     {"name", "N", "R", "seed", "P0", "gamma_max", "n_gamma", "n_phi", "phi_min", "phi_max",
+                      "phi_below", "phi_above", "method", "threads", "comment"});
   MapConfig c;
-  c.name = get<std::string>(j, "name", c.name);
-  c.N = get<int>(j, "N", c.N);
-  c.R = get<double>(j, "R", c.R);
-  c.seed = get<std::uint64_t>(j, "seed", c.seed);
-  c.P0 = get<double>(j, "P0", c.P0);
-  c.gamma_max = get<double>(j, "gamma_max", c.gamma_max);
-  c.n_gamma = get<int>(j, "n_gamma", c.n_gamma);
-  c.n_phi = get<int>(j, "n_phi", c.n_phi);
-  c.phi_min = get<double>(j, "phi_min", c.phi_min);
-  c.phi_max = get<double>(j, "phi_max", c.phi_max);
-  c.phi_below = get<double>(j, "phi_below", c.phi_below);
-  c.phi_above = get<double>(j, "phi_above", c.phi_above);
-  c.method = get<std::string>(j, "method", c.method);
-  c.threads = get<int>(j, "threads", c.threads);
-  auto bad = [&](const std::string& what) { throw std::runtime_error("map config '" + path + "': " + what); };
+  c.name = j.get<std::string>("name", c.name);
+  c.N = j.get<int>("N", c.N);
+  c.R = j.get<double>("R", c.R);
+  c.seed = j.get<std::uint64_t>("seed", c.seed);
+  c.P0 = j.get<double>("P0", c.P0);
+  c.gamma_max = j.get<double>("gamma_max", c.gamma_max);
+  c.n_gamma = j.get<int>("n_gamma", c.n_gamma);
+  c.n_phi = j.get<int>("n_phi", c.n_phi);
+  c.phi_min = j.get<double>("phi_min", c.phi_min);
+  c.phi_max = j.get<double>("phi_max", c.phi_max);
+  c.phi_below = j.get<double>("phi_below", c.phi_below);
+  c.phi_above = j.get<double>("phi_above", c.phi_above);
+  c.method = j.get<std::string>("method", c.method);
+  c.threads = j.get<int>("threads", c.threads);
+  auto bad = [&](const std::string& what) { j.fail(what); };
   if (c.N < 2 || c.N % 2) bad("N must be even and >= 2");
   if (!(c.R >= 1)) bad("R must be >= 1");
   if (!(c.P0 > 0)) bad("P0 must be > 0");

@@ -2,13 +2,11 @@
 #include "maps/phi_gamma_map.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <map>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
+#include "continuation/compression_path.hpp"
 #include "continuation/engine.hpp"
 #include "minimize/relax.hpp"
 #include "model/affine.hpp"
@@ -19,6 +17,7 @@
 #include "mechanics/rattlers.hpp"
 #include "protocols/compression.hpp"
 #include "protocols/initial_condition.hpp"
+#include "util/task_pool.hpp"
 
 namespace phigamma {
 namespace {
@@ -150,25 +149,9 @@ MapColumn compute_column(const MapConfig& cfg, const JammingLine& line, int k, c
   eo.detail = SampleDetail::basic;
   eo.family_curvature = false;
   eo.interpolate_samples = true;
-  c.path = follow_path(line.states[k], eo);
-  // A jump change can unjam the packing (the new state's phi_J lies above the current phi): it is
-  // unjammed (P = 0) until compression jams it again at P_0, where the path goes on.
-  for (int again = 0; again < 20 && !c.path.completed && c.path.unjammed; ++again) {
-    Packing p = c.path.final_state;
-    const CompressionResult cr = compress_to_pressure(p, cfg.P0);
-    if (!cr.converged) break;
-    const double phi_jam = packing_fraction(cr.packing);
-    if (phi_jam >= eo.tau_end) {
-      c.path.completed = true;
-      c.path.message.clear();
-      break;
-    }
-    PathResult more = follow_path(cr.packing, eo);
-    c.path.completed = true;  // append_path keeps the state of the continuation
-    c.path.message.clear();
-    c.path.unjammed = false;
-    append_path(c.path, std::move(more));
-  }
+  // A jump change can unjam the packing: it is unjammed (P = 0) until compression jams it again
+  // at P_0, where the path goes on.
+  c.path = follow_compression(line.states[k], eo, cfg.P0);
   // Grid points between a jump that unjammed and the re-jammed state: P = 0.
   for (const FamilyRecord& f : c.path.families) {
     for (const Sample& s : f.samples) {
@@ -191,23 +174,9 @@ void compute_columns(const MapConfig& cfg, const JammingLine& line, const Eigen:
   for (int k = 0; k < static_cast<int>(todo.size()); ++k) {
     if (todo[k]) queue.push_back(k);
   }
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex m;
-  auto worker = [&]() {
-    for (;;) {
-      const std::size_t i = next++;
-      if (i >= queue.size() || stop) return;
-      MapColumn c = compute_column(cfg, line, queue[i], phi);
-      std::lock_guard<std::mutex> lock(m);
-      if (!stop && !done(queue[i], std::move(c))) stop = true;
-    }
-  };
-  const int n = cfg.threads > 0 ? cfg.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  run_tasks(
+      queue, cfg.threads, [&](int k) { return compute_column(cfg, line, k, phi); },
+      [&](int k, MapColumn&& c) { return done(k, std::move(c)); });
 }
 
 PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const Eigen::VectorXd& gamma,

@@ -1,0 +1,30 @@
+#include "continuation/compression_path.hpp"
+
+#include <stdexcept>
+
+#include "model/packing.hpp"
+#include "protocols/compression.hpp"
+
+namespace phigamma {
+
+PathResult follow_compression(const Packing& start, const EngineOptions& opt, double P_rejam) {
+  if (opt.kind != PathKind::gamma) throw std::invalid_argument("follow_compression: needs a gamma path");
+  PathResult path = follow_path(start, opt);
+  for (int again = 0; again < 20 && !path.completed && path.unjammed; ++again) {
+    const CompressionResult cr = compress_to_pressure(path.final_state, P_rejam);
+    if (!cr.converged) break;
+    if (packing_fraction(cr.packing) >= opt.tau_end) {
+      path.completed = true;
+      path.message.clear();
+      break;
+    }
+    PathResult more = follow_path(cr.packing, opt);
+    path.completed = true;  // append_path keeps the state of the continuation
+    path.message.clear();
+    path.unjammed = false;
+    append_path(path, std::move(more));
+  }
+  return path;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,38 @@
+// Run recipes in JSON (maps/*.json, ensemble configs): parse, refuse unknown keys, typed lookups.
+#pragma once
+
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace phigamma {
+
+/// A parsed JSON recipe. `what` names it in messages ("map config", "ensemble config").
+class JsonConfig {
+ public:
+  /// Throws std::runtime_error if the file is missing, not JSON, not an object, or has a key
+  /// outside `known`.
+  JsonConfig(const std::string& path, std::string what, const std::set<std::string>& known);
+
+  /// The value of `key`, or `fallback` if it is absent or null; throws if it has the wrong type.
+  template <class T>
+  T get(const char* key, T fallback) const {
+    if (!m_json.contains(key) || m_json[key].is_null()) return fallback;
+    try {
+      return m_json[key].get<T>();
+    } catch (const nlohmann::json::exception&) {
+      throw std::runtime_error(m_what + ": '" + key + "' has the wrong type");
+    }
+  }
+
+  /// Throws std::runtime_error "<what> '<path>': <message>".
+  [[noreturn]] void fail(const std::string& message) const;
+
+ private:
+  nlohmann::json m_json;
+  std::string m_path, m_what;
+};
+
+}  // namespace phigamma
