@@ -968,6 +968,49 @@ PathResult Engine::run(const Packing& start) {
   std::sort(p_samples.begin(), p_samples.end());
   begin_family(cur, -1);
   auto record_sample = [&](const Point& pt) { add_sample(m_res.families.back(), pt); };
+  // Pressure targets of gamma paths (the samples and the stop) that P crosses between a and b, in
+  // path order: landed on by regula falsi in tau (P is smooth on the family), solved from a, and
+  // recorded as samples. Each target is taken once, at its first crossing. Returns the state at
+  // the stop pressure if the path reaches it there (targets beyond it are left).
+  auto land_pressures = [&](const Point& a, const Point& b) -> std::optional<Point> {
+    if (m_opt.kind != PathKind::gamma || b.e.P == a.e.P) return std::nullopt;
+    const double stop = m_opt.stop_pressure;
+    const bool rising = b.e.P > a.e.P;
+    auto crossed_by = [&](double Pt) { return (a.e.P - Pt) * (b.e.P - Pt) < 0 || (b.e.P == Pt); };
+    std::vector<double> targets;
+    for (double Pt : p_samples) {
+      if (crossed_by(Pt)) targets.push_back(Pt);
+    }
+    const bool stops = std::isfinite(stop) && crossed_by(stop);
+    if (stops) targets.push_back(stop);
+    std::sort(targets.begin(), targets.end(), [&](double x, double y) { return rising ? x < y : x > y; });
+    targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+    for (double Pt : targets) {
+      if (stops && (rising ? Pt > stop : Pt < stop)) break;
+      double lo = a.tau, hi = b.tau, Plo = a.e.P, Phi = b.e.P;
+      std::optional<Packing> hit;
+      for (int it = 0; it < 60; ++it) {
+        const double m = lo + (Pt - Plo) * (hi - lo) / (Phi - Plo);
+        hit = solve_at(a, m);
+        if (!hit) break;
+        const double Pm = m_fam->evaluate(*hit).P;
+        if (std::abs(Pm - Pt) <= 1e-12 * Pt) break;
+        if ((Pm - Pt) * (Plo - Pt) > 0) {
+          lo = m;
+          Plo = Pm;
+        } else {
+          hi = m;
+          Phi = Pm;
+        }
+      }
+      if (!hit) continue;
+      Point hp = make_point(*hit);
+      record_sample(hp);
+      p_samples.erase(std::remove(p_samples.begin(), p_samples.end(), Pt), p_samples.end());
+      if (stops && Pt == stop) return hp;
+    }
+    return std::nullopt;
+  };
   while (next_sample < samples.size() && samples[next_sample] == cur.tau) {
     record_sample(cur);
     ++next_sample;
@@ -978,7 +1021,14 @@ PathResult Engine::run(const Packing& start) {
   // Where the root finder found the family to end inside the last step (see Engine::Root): the
   // next step goes there and is treated as a failed one.
   std::optional<double> family_ends_at;
+  const double P_start = cur.e.P;
   while (m_dir * (m_opt.tau_end - cur.tau) > 0) {
+    // A jump change can carry P past the stop pressure (the landing above needs a crossing).
+    if (m_opt.kind == PathKind::gamma && std::isfinite(m_opt.stop_pressure) &&
+        (cur.e.P - m_opt.stop_pressure) * (P_start - m_opt.stop_pressure) < 0) {
+      m_res.completed = true;
+      break;
+    }
     if (m_opt.observer && !m_opt.observer(cur.tau, static_cast<int>(m_res.events.size()))) {
       m_res.message = "stopped by the observer";
       break;
@@ -1047,19 +1097,6 @@ PathResult Engine::run(const Packing& start) {
         dip = true;
       }
     }
-    // Pressure targets (stop and samples) on gamma paths.
-    double p_cross = kNaN;
-    bool p_stop = false;
-    if (m_opt.kind == PathKind::gamma) {
-      for (double Ps : p_samples) {
-        if ((cur.e.P - Ps) * (nxt.e.P - Ps) < 0) p_cross = Ps;
-      }
-      if (std::isfinite(m_opt.stop_pressure) && (cur.e.P - m_opt.stop_pressure) * (nxt.e.P - m_opt.stop_pressure) <= 0 &&
-          nxt.e.P != cur.e.P) {
-        p_cross = m_opt.stop_pressure;
-        p_stop = true;
-      }
-    }
     if (crossed.empty() && dip && !at_fold) {
       ++m_res.rejected_steps;
       h = 0.5 * std::abs(target - cur.tau);
@@ -1067,34 +1104,10 @@ PathResult Engine::run(const Packing& start) {
       continue;
     }
     if (crossed.empty()) {
-      if (std::isfinite(p_cross)) {
-        // Land on the pressure target by the secant in tau (P is smooth on the family).
-        double a = cur.tau, b = nxt.tau, Pa = cur.e.P, Pb = nxt.e.P;
-        std::optional<Packing> hit;
-        for (int it = 0; it < 60; ++it) {
-          const double m = a + (p_cross - Pa) * (b - a) / (Pb - Pa);
-          hit = solve_at(cur, m);
-          if (!hit) break;
-          const double Pm = m_fam->evaluate(*hit).P;
-          if (std::abs(Pm - p_cross) <= 1e-12 * p_cross) break;
-          if ((Pm - p_cross) * (Pa - p_cross) > 0) {
-            a = m;
-            Pa = Pm;
-          } else {
-            b = m;
-            Pb = Pm;
-          }
-        }
-        if (hit) {
-          Point hp = make_point(*hit);
-          record_sample(hp);
-          p_samples.erase(std::remove(p_samples.begin(), p_samples.end(), p_cross), p_samples.end());
-          if (p_stop) {
-            cur = std::move(hp);
-            m_res.completed = true;
-            break;
-          }
-        }
+      if (std::optional<Point> hp = land_pressures(cur, nxt)) {
+        cur = std::move(*hp);
+        m_res.completed = true;
+        break;
       }
       ++m_res.steps;
       m_prev_lambda = instability_value(cur);
@@ -1232,6 +1245,12 @@ PathResult Engine::run(const Packing& start) {
         record_sample(lp);
       }
       ++next_sample;
+    }
+    // Pressure targets before the event; an event beyond the stop pressure is not reached.
+    if (std::optional<Point> hp = land_pressures(cur, ev)) {
+      cur = std::move(*hp);
+      m_res.completed = true;
+      break;
     }
     end_family(ev, static_cast<int>(m_res.events.size()));
     Point after;
