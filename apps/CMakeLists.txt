@@ -8,6 +8,12 @@ add_executable(phigamma
   cmd_modes.cpp
   cmd_family.cpp
   cmd_map.cpp
+  cmd_ensemble.cpp
+  mpi_world.cpp
 )
 target_link_libraries(phigamma PRIVATE phigamma::core phigamma::io CLI11::CLI11)
 target_compile_options(phigamma PRIVATE -Wall -Wextra)
+if(MPI_CXX_FOUND)
+  target_link_libraries(phigamma PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(phigamma PRIVATE PHIGAMMA_HAVE_MPI)
+endif()

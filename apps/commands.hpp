@@ -43,5 +43,6 @@ void add_modulus(CLI::App& app, const Context& ctx);
 void add_modes(CLI::App& app, const Context& ctx);
 void add_family(CLI::App& app, const Context& ctx);
 void add_map(CLI::App& app, const Context& ctx);
+void add_ensemble(CLI::App& app, const Context& ctx);
 
 }  // namespace phigamma::app

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   app::add_modes(app, ctx);
   app::add_family(app, ctx);
   app::add_map(app, ctx);
+  app::add_ensemble(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -35,6 +35,8 @@ add_library(phigamma_core
   analysis/linear_fit.cpp
   analysis/scaling_fit.cpp
   ensemble/modulus_split.cpp
+  ensemble/seed_run.cpp
+  ensemble/ensemble_statistics.cpp
   continuation/path.cpp
   continuation/records.cpp
   continuation/frozen_network.cpp

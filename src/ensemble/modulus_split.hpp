@@ -11,6 +11,7 @@ namespace phigamma {
 
 struct ModulusSplit {
   std::vector<double> P, G, G_f, G_r;  ///< at every sample with a finite G, in path order
+  std::vector<int> family;             ///< index into PathResult::families of each sample
 };
 
 /// From the samples (SampleDetail::moduli or more) and events of a path; Delta G of an event is

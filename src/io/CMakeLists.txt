@@ -7,6 +7,7 @@ add_library(phigamma_io
   family_io.cpp
   json_config.cpp
   map_io.cpp
+  ensemble_io.cpp
   json_report.cpp
   progress.cpp
 )
