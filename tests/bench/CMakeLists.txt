@@ -18,3 +18,11 @@ target_link_libraries(bench_continuation PRIVATE phigamma::core)
 # brute-force mode on the same grid. Run from the source tree: build/tests/bench/bench_map.
 add_executable(bench_map bench_map.cpp)
 target_link_libraries(bench_map PRIVATE phigamma::core phigamma::io)
+
+# Issue 6, acceptance 4 (informative): seeds per hour of `phigamma ensemble`, and the speed-up from
+# 1 to 2 threads and 1 to 2 MPI ranks. Usage: build/tests/bench/bench_ensemble 64 1.5 8
+find_program(PHIGAMMA_MPIRUN NAMES mpirun mpiexec)
+add_executable(bench_ensemble bench_ensemble.cpp)
+target_compile_definitions(bench_ensemble PRIVATE PHIGAMMA_BIN="$<TARGET_FILE:phigamma>"
+                                                  PHIGAMMA_MPIRUN="${PHIGAMMA_MPIRUN}")
+add_dependencies(bench_ensemble phigamma)
