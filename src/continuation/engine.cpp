@@ -135,7 +135,9 @@ class Engine {
     if (m_opt.keep_sample_states) f.sample_states.push_back(pt.p);
   }
   void begin_family(const Point& pt, int start_event);
-  void end_family(const Point& pt, int end_event);
+  /// Close the current family at pt. `fold`: pt is where the family loses stability; there the
+  /// linear-response G diverges (lambda_min -> 0), so the end sample is left out of the fits.
+  void end_family(const Point& pt, int end_event, bool fold = false);
   double linear_G(const Packing& p, const FrozenNetwork& fam);
   /// Complete an event record with the state after it (in the current family) and the changes
   /// from the state before (U0, S0, G0, old_network), and append it.
@@ -344,7 +346,7 @@ void Engine::begin_family(const Point& pt, int start_event) {
   m_prev_lambda = kNaN;
 }
 
-void Engine::end_family(const Point& pt, int end_event) {
+void Engine::end_family(const Point& pt, int end_event, bool fold) {
   FamilyRecord& f = m_res.families.back();
   f.end_event = end_event;
   f.tau_end = pt.tau;
@@ -372,7 +374,9 @@ void Engine::end_family(const Point& pt, int end_event) {
   if (m_opt.kind == PathKind::gamma) {
     // Followed in pressure: G = G0 + eta P and G_nonaffine = G0' + eta' P over the samples.
     std::vector<double> P, G, Gna;
-    for (const Sample& s : f.samples) {
+    const std::size_t fitted = fold && m_opt.sample_family_ends ? f.samples.size() - 1 : f.samples.size();
+    for (std::size_t k = 0; k < fitted; ++k) {
+      const Sample& s = f.samples[k];
       P.push_back(s.P);
       G.push_back(s.G);
       Gna.push_back(s.G_nonaffine);
@@ -1165,7 +1169,7 @@ PathResult Engine::run(const Packing& start) {
       if (at_fold) {
         // The family ends at its fold: a jump change.
         const TestFunction inst{EventKind::instability, TermKey{}, 0.0, 0.0, false};
-        end_family(cur, static_cast<int>(m_res.events.size()));
+        end_family(cur, static_cast<int>(m_res.events.size()), true);
         Point after;
         if (!resolve(cur, {inst}, after)) break;
         cur = std::move(after);
@@ -1252,7 +1256,8 @@ PathResult Engine::run(const Packing& start) {
       m_res.completed = true;
       break;
     }
-    end_family(ev, static_cast<int>(m_res.events.size()));
+    const bool fold = std::any_of(set.begin(), set.end(), [](const TestFunction& f) { return f.kind == EventKind::instability; });
+    end_family(ev, static_cast<int>(m_res.events.size()), fold);
     Point after;
     if (!resolve(ev, set, after)) {
       cur = std::move(ev);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "ensemble/modulus_split.hpp"
+
 namespace phigamma {
 namespace {
 
@@ -75,6 +77,13 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
         eta_na_pos += fam.eta_na > 0 ? 1 : 0;
       }
     }
+    // Delta G of each change as the split takes it (finite at folds, see change_in_G).
+    std::vector<double> dG;
+    for (const EventRecord& e : r.path.events) dG.push_back(e.dG);
+    for (std::size_t f = 0; f < r.path.families.size(); ++f) {
+      const int e = r.path.families[f].start_event;
+      if (e >= 0 && e < static_cast<int>(dG.size())) dG[e] = change_in_G(r.path, static_cast<int>(f));
+    }
     for (const EventRecord& e : r.path.events) {
       auto& E = s.events;
       E.seed.push_back(r.seed);
@@ -82,7 +91,7 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
       E.kind.push_back(to_string(e.kind));
       E.P.push_back(e.P);
       E.dU.push_back(e.dU);
-      E.dG.push_back(e.dG);
+      E.dG.push_back(dG[&e - r.path.events.data()]);
       if (e.P > s.window_lo && e.P < s.window_hi) {
         ++s.window_events;
         jumps += e.point ? 0 : 1;

@@ -29,7 +29,7 @@ struct EnsembleStatistics {
     std::vector<double> G0, eta, G0_nonaffine, eta_nonaffine, P_min, P_max;
   } families;
   double frac_eta_positive = 0, frac_eta_nonaffine_positive = 0;
-  /// Every network change of every seed.
+  /// Every network change of every seed; dG as G_r takes it (change_in_G).
   struct Events {
     std::vector<std::uint64_t> seed;
     std::vector<int> point;  ///< 1 point change, 0 jump change

@@ -6,6 +6,7 @@
 
 #include "analysis/scaling_fit.hpp"
 #include "ensemble/ensemble_statistics.hpp"
+#include "ensemble/modulus_split.hpp"
 #include "protocols/compression.hpp"
 
 namespace phigamma {
@@ -80,6 +81,31 @@ TEST(SampleOnGrid, TakesTheFirstStateAtEachPressureAndSplitsG) {
   EXPECT_TRUE(std::isnan(r.G[5]) && std::isnan(r.G_f[5]) && std::isnan(r.G_r[5]));
   // G_f is continuous across the point change: G_f at the start of family 1 = G at the end of 0.
   EXPECT_NEAR(r.path.families[1].samples[0].G - r.path.events[0].dG, r.path.families[0].samples.back().G, 1e-15);
+}
+
+TEST(SampleOnGrid, AJumpAtAFoldIsMeasuredFromTheLastSampleBeforeIt) {
+  // At a fold lambda_min -> 0 and the linear-response G of the fold state diverges (here -350);
+  // the jump of G there is taken from the sample before the fold state.
+  SeedResult r;
+  r.started = true;
+  r.path = two_event_path();
+  FamilyRecord& b = r.path.families[1];
+  const double G_before = b.samples[b.samples.size() - 2].G;
+  b.samples.back().G = -350.0;
+  EventRecord& jump = r.path.events[1];
+  jump.kind = EventKind::instability;
+  jump.family_before = 1;
+  jump.dG = r.path.families[2].samples.front().G + 350.0;
+  const double expected = r.path.families[2].samples.front().G - G_before;
+  EXPECT_DOUBLE_EQ(change_in_G(r.path, 2), expected);
+  EXPECT_DOUBLE_EQ(change_in_G(r.path, 1), r.path.events[0].dG);  // not a fold: the event's dG
+  EXPECT_TRUE(std::isnan(change_in_G(r.path, 0)));
+  const std::vector<double> grid = {1e-7, 1e-3, 5e-3};
+  sample_on_grid(r, grid);
+  EXPECT_DOUBLE_EQ(r.G_r[2], r.path.events[0].dG + expected);
+  EXPECT_DOUBLE_EQ(r.G_f[2] + r.G_r[2], r.G[2]);
+  const EnsembleStatistics st = ensemble_statistics({r}, grid);
+  EXPECT_DOUBLE_EQ(st.events.dG[1], expected);
 }
 
 TEST(EnsembleStatistics, MeansFractionsAndTheJumpWindow) {
