@@ -48,6 +48,9 @@ void run(const std::string& config_path, std::string out, int threads, bool fres
          const MpiWorld& world) {
   EnsembleConfig cfg = read_ensemble_config(config_path);
   if (threads >= 0) cfg.threads = threads;
+  // Under MPI a rank runs one seed at a time unless told otherwise: mpirun starts one rank per
+  // core, and every rank taking all cores would oversubscribe them.
+  if (world.size() > 1 && cfg.threads == 0) cfg.threads = 1;
   if (out.empty()) out = std::filesystem::path(config_path).replace_extension(".h5").string();
   require_output_directory(out);
   const std::string dir = out + ".seeds";
@@ -113,7 +116,7 @@ void add_ensemble(CLI::App& app, const Context& ctx) {
                   "(threads; MPI under mpirun)");
   c->add_option("CONFIG", o->config, "ensemble recipe (JSON)")->required();
   c->add_option("-o,--output", o->output, "ensemble file (default: CONFIG with .h5); seeds go to OUTPUT.seeds/");
-  c->add_option("--threads", o->threads, "seeds computed in parallel per process (default: the config's, 0 = all cores)");
+  c->add_option("--threads", o->threads, "seeds computed in parallel per process (default: the config's; 0 = all cores, or 1 per MPI rank)");
   c->add_flag("--fresh", o->fresh, "remove the finished seeds of an earlier run instead of resuming");
   c->callback([o, &ctx]() {
     const MpiWorld world;
