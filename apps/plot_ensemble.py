@@ -12,7 +12,7 @@ The panels follow Sec. III C-E of the seed paper (Zhang et al., arXiv:2105.11648
     rearrangement parts of <G> (Fig. 9); (c) p_up(P), the fraction of seeds whose family at P has
     G increasing with P (eta > 0), and the fraction whose family is upward curved (Fig. 10);
     (d) G vs P along the first K families of the lowest pressures (eta > 0 solid, < 0 dashed)
-    (Fig. 4); (e) the distribution of eta / G0 and eta' / G0' over all families (Fig. 5);
+    (Fig. 4); (e) the distribution of eta and eta' over all families (Fig. 5);
     (f) Delta G vs Delta U of the network changes, point and jump changes apart (Fig. 7).
 File layout: README.md, "Ensemble file". Bad input prints one line "error: ..." and exits 1.
 """
@@ -45,13 +45,18 @@ def read_families(f, limit):
     out = []
     seeds = f["seeds"]
     for s in dataset(seeds, "order"):
-        fams = seeds[str(int(s))].get("families")
+        seed = seeds[str(int(s))]
+        fams = seed.get("families")
         if fams is None:
             continue
+        kinds = [text(k) for k in dataset(seed["events"], "kind")] if "events" in seed else []
         for fid in sorted(fams, key=int):
             g = fams[fid]
             smp = g["samples"]
             P, G = np.asarray(dataset(smp, "P")), np.asarray(dataset(smp, "G"))
+            end = int(g.attrs.get("end_event", -1))
+            if 0 <= end < len(kinds) and kinds[end] == "instability":
+                P, G = P[:-1], G[:-1]  # the fold state: G diverges there (lambda_min -> 0)
             if P.size >= 2 and np.isfinite(float(g.attrs.get("eta", np.nan))):
                 out.append((float(np.min(P)), P, G, float(g.attrs["eta"])))
     out.sort(key=lambda t: t[0])
@@ -70,8 +75,8 @@ def make_figure(path, n_families, title):
         G0 = float(attribute(st, "G0"))
         fits = [(fit_curve(st["fit"], P), "full form"), (fit_curve(st["fit_c0"], P), "c = 0")]
         fam = st["families"]
-        eta, G0f = np.asarray(dataset(fam, "eta")), np.asarray(dataset(fam, "G0"))
-        eta_na, G0na = np.asarray(dataset(fam, "eta_nonaffine")), np.asarray(dataset(fam, "G0_nonaffine"))
+        eta = np.asarray(dataset(fam, "eta"))
+        eta_na = np.asarray(dataset(fam, "eta_nonaffine"))
         ev = st["events"]
         eP, dU, dG = (np.asarray(dataset(ev, k)) for k in ("P", "dU", "dG"))
         point = np.asarray(dataset(ev, "point")).astype(bool)
@@ -116,17 +121,24 @@ def make_figure(path, n_families, title):
         order = np.argsort(fp)
         a.plot(fp[order], fg[order], "-" if e > 0 else "--", lw=0.8, color="C0" if e > 0 else "C3")
     a.set_xscale("log")
+    if families:
+        allG = np.concatenate([t[2] for t in families])
+        allG = allG[np.isfinite(allG)]
+        if allG.size:
+            lo_G, hi_G = np.percentile(allG, [2, 98])
+            pad = 0.1 * (hi_G - lo_G) + 1e-12
+            a.set_ylim(lo_G - pad, hi_G + pad)
     a.set_xlabel("P")
-    a.set_ylabel("G")
+    a.set_ylabel("G (2-98 % range shown)")
     n_pos = sum(1 for t in families if t[3] > 0)
     a.set_title(f"(d) {len(families)} lowest-P families: {n_pos} with eta > 0")
     a = ax[1, 1]
-    for x, label in ((eta / G0f, "eta / G0"), (eta_na / G0na, "eta' / G0'")):
-        x = x[np.isfinite(x) & (x != 0)]
+    for x, label in ((eta, "eta"), (eta_na, "eta'")):
+        x = x[np.isfinite(x)]
         if x.size:
             v = np.sign(x) * np.log10(1 + np.abs(x))
-            a.hist(v, bins=40, histtype="step", label=f"{label}: {np.mean(x > 0):.0%} > 0")
-    a.set_xlabel("sign(x) log10(1 + |x|)")
+            a.hist(v, bins=40, histtype="step", label=f"{label}: {np.mean(x > 0):.0%} > 0 of {x.size}")
+    a.set_xlabel("sign(eta) log10(1 + |eta|)")
     a.set_ylabel("families")
     a.legend(fontsize=8)
     a.set_title("(e) distribution of eta")
@@ -144,7 +156,7 @@ def make_figure(path, n_families, title):
     a.set_xlabel("|Delta U| (1e-30 added)")
     a.set_ylabel("Delta G")
     a.legend(fontsize=8)
-    a.set_title(f"(f) network changes, {where}; jump fraction {jump_fraction:.3f}")
+    a.set_title(f"(f) changes, {where}: {jump_fraction:.3f} jumps", fontsize=10)
     fig.suptitle(title or cfg, fontsize=9)
     fig.tight_layout()
     return fig
