@@ -9,7 +9,7 @@ Writes OUT_PREFIX.png and OUT_PREFIX.pdf. Needs only matplotlib, numpy and h5py.
 The panels follow Sec. III C-E of the seed paper (Zhang et al., arXiv:2105.11648):
 (a) <G>/<G0> vs P with the fits <G> = G0 + b P^chi / (1 + c P^(chi - beta)) and the c = 0 form,
     error bars the standard error over seeds (Fig. 8); (b) <G_f> and <G_r>, the family and
-    rearrangement parts of <G> (Fig. 9); (c) p_up(P), the fraction of seeds whose family at P has
+    rearrangement parts of <G> (Fig. 9), with their medians dotted; (c) p_up(P), the fraction of seeds whose family at P has
     G increasing with P (eta > 0), and the fraction whose family is upward curved (Fig. 10);
     (d) G vs P along the first K families of the lowest pressures (eta > 0 solid, < 0 dashed)
     (Fig. 4); (e) the distribution of eta and eta' over all families (Fig. 5);
@@ -71,6 +71,7 @@ def make_figure(path, n_families, title):
         P = np.asarray(dataset(st, "P"))
         G, G_err = np.asarray(dataset(st, "G")), np.asarray(dataset(st, "G_err"))
         G_f, G_r = np.asarray(dataset(st, "G_f")), np.asarray(dataset(st, "G_r"))
+        st_median = {k: np.asarray(st[k]) for k in ("G_f_median", "G_r_median") if k in st}
         p_up, p_curv = np.asarray(dataset(st, "p_up")), np.asarray(dataset(st, "p_upward_curvature"))
         G0 = float(attribute(st, "G0"))
         fits = [(fit_curve(st["fit"], P), "full form"), (fit_curve(st["fit_c0"], P), "c = 0")]
@@ -102,6 +103,9 @@ def make_figure(path, n_families, title):
     a.plot(P, G, "o-", ms=3, label="<G>")
     a.plot(P, G_f, "s-", ms=3, label="<G_f> (families)")
     a.plot(P, G_r, "^-", ms=3, label="<G_r> (rearrangements)")
+    if "G_f_median" in st_median:
+        a.plot(P, st_median["G_f_median"], "s:", ms=2, color="C1", label="median G_f")
+        a.plot(P, st_median["G_r_median"], "^:", ms=2, color="C2", label="median G_r")
     a.set_xscale("log")
     a.set_xlabel("P")
     a.set_ylabel("modulus")

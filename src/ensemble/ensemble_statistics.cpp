@@ -1,5 +1,6 @@
 #include "ensemble/ensemble_statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -30,6 +31,14 @@ struct Mean {
 
 double fraction(int k, int n) { return n > 0 ? static_cast<double>(k) / n : kNaN; }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  if (v.size() % 2) return v[m];
+  return 0.5 * (v[m] + *std::max_element(v.begin(), v.begin() + m));
+}
+
 }  // namespace
 
 EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, const std::vector<double>& pressures) {
@@ -38,6 +47,7 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
   s.P = pressures;
   s.seeds = static_cast<int>(seeds.size());
   std::vector<Mean> G(n), Gna(n), Gf(n), Gr(n);
+  std::vector<std::vector<double>> G_all(n), Gf_all(n), Gr_all(n);
   std::vector<int> up(n, 0), upward(n, 0), with_eta(n, 0);
   Mean G0;
   int eta_pos = 0, eta_na_pos = 0, eta_na_n = 0, jumps = 0;
@@ -47,6 +57,9 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
     for (std::size_t k = 0; k < n && k < r.G.size(); ++k) {
       if (!std::isfinite(r.G[k])) continue;
       G[k].add(r.G[k]);
+      G_all[k].push_back(r.G[k]);
+      Gf_all[k].push_back(r.G_f[k]);
+      Gr_all[k].push_back(r.G_r[k]);
       Gna[k].add(r.G_nonaffine[k]);
       Gf[k].add(r.G_f[k]);
       Gr[k].add(r.G_r[k]);
@@ -105,6 +118,9 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
     s.G_nonaffine.push_back(Gna[k].mean());
     s.G_f.push_back(Gf[k].mean());
     s.G_r.push_back(Gr[k].mean());
+    s.G_median.push_back(median(G_all[k]));
+    s.G_f_median.push_back(median(Gf_all[k]));
+    s.G_r_median.push_back(median(Gr_all[k]));
     s.p_up.push_back(fraction(up[k], with_eta[k]));
     s.p_upward_curvature.push_back(fraction(upward[k], G[k].n));
   }

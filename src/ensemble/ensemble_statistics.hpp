@@ -19,6 +19,9 @@ struct EnsembleStatistics {
   /// (p_up: G increases with P) and whose family is upward curved (p_upward_curvature).
   std::vector<double> P, G, G_err, G_nonaffine, G_f, G_r, p_up, p_upward_curvature;
   std::vector<int> n;
+  /// Medians over the same seeds: robust to the rare changes into barely stable networks, whose
+  /// linear-response G (~ 1/lambda_min) can dominate the means (the medians do not add up).
+  std::vector<double> G_median, G_f_median, G_r_median;
   /// <G0> over the started seeds: G0 of the G = G0 + eta P fit of the family at P_0.
   double G0 = 0, G0_err = 0;
   int n_G0 = 0;

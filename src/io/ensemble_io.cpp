@@ -88,6 +88,9 @@ void write_statistics(const H5::Group& g, const EnsembleStatistics& s) {
   h5::write_double_dataset(g, "G_nonaffine", s.G_nonaffine);
   h5::write_double_dataset(g, "G_f", s.G_f);
   h5::write_double_dataset(g, "G_r", s.G_r);
+  h5::write_double_dataset(g, "G_median", s.G_median);
+  h5::write_double_dataset(g, "G_f_median", s.G_f_median);
+  h5::write_double_dataset(g, "G_r_median", s.G_r_median);
   h5::write_double_dataset(g, "p_up", s.p_up);
   h5::write_double_dataset(g, "p_upward_curvature", s.p_upward_curvature);
   h5::write_double_attribute(g, "G0", s.G0);

@@ -131,6 +131,7 @@ TEST(EnsembleStatistics, MeansFractionsAndTheJumpWindow) {
   EXPECT_DOUBLE_EQ(st.G[1], 1.5 - 10 * 1e-5);
   EXPECT_EQ(st.G_err[1], 0.0);
   EXPECT_DOUBLE_EQ(st.G_f[1] + st.G_r[1], st.G[1]);
+  EXPECT_DOUBLE_EQ(st.G_median[1], st.G[1]);  // two equal values
   EXPECT_DOUBLE_EQ(st.G0, 2.0);
   EXPECT_DOUBLE_EQ(st.G0_err, 1.0);
   // eta of the family at P: family 0 (> 0) for both; family 1: s1 < 0, s2 > 0; family 2 > 0.
@@ -143,6 +144,31 @@ TEST(EnsembleStatistics, MeansFractionsAndTheJumpWindow) {
   EXPECT_EQ(st.window_events, 2);
   EXPECT_DOUBLE_EQ(st.jump_fraction, 1.0);
   EXPECT_EQ(st.events.kind[0], "contact_open");
+}
+
+TEST(EnsembleStatistics, MediansIgnoreAnOutlierTheMeanFollows) {
+  std::vector<SeedResult> seeds(5);
+  const std::vector<double> grid = {1e-7};
+  const double G[] = {1.0, 2.0, -500.0, 3.0, 4.0};
+  for (int s = 0; s < 5; ++s) {
+    SeedResult& r = seeds[s];
+    r.seed = s;
+    r.started = true;
+    r.G = {G[s]};
+    r.G_f = {G[s] - 0.5};
+    r.G_r = {0.5};
+    r.G_nonaffine = r.eta = r.eta_nonaffine = {kNaN};
+    r.family = {-1};
+    r.klass = {0};
+  }
+  EnsembleStatistics st = ensemble_statistics(seeds, grid);
+  EXPECT_DOUBLE_EQ(st.G[0], -98.0);
+  EXPECT_DOUBLE_EQ(st.G_median[0], 2.0);
+  EXPECT_DOUBLE_EQ(st.G_f_median[0], 1.5);
+  EXPECT_DOUBLE_EQ(st.G_r_median[0], 0.5);
+  seeds.pop_back();  // even count: the mean of the middle two
+  st = ensemble_statistics(seeds, grid);
+  EXPECT_DOUBLE_EQ(st.G_median[0], 1.5);
 }
 
 TEST(EnsembleStatistics, FitRecoversTheScalingFormOfTheMean) {
