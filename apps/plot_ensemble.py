@@ -180,7 +180,7 @@ def main(argv=None):
         if not os.path.isdir(out_dir):
             raise InputError(f"output directory '{out_dir}' does not exist")
         fig = make_figure(args.ensemble, args.families, args.title)
-        save(fig, args.output)
+        save(fig, args.output, dpi=150)
     except InputError as e:
         print(f"error: {e}".splitlines()[0], file=sys.stderr)
         return 1

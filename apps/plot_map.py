@@ -567,9 +567,9 @@ def make_figure(m, requested=None, title=None):
     return fig
 
 
-def save(fig, prefix):
-    """Write PREFIX.png and PREFIX.pdf through temporary names, so no truncated file is left."""
-    for ext, kw in (("png", {"dpi": 300}), ("pdf", {})):
+def save(fig, prefix, dpi=300):
+    """Write PREFIX.png (at `dpi`) and PREFIX.pdf through temporary names, so no truncated file is left."""
+    for ext, kw in (("png", {"dpi": dpi}), ("pdf", {})):
         final = f"{prefix}.{ext}"
         tmp = f"{final}.tmp{os.getpid()}"
         try:
