@@ -11,33 +11,37 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Mean and standard error of the finite values.
-struct Mean {
-  double sum = 0, sum2 = 0;
-  int n = 0;
-  void add(double v) {
-    if (!std::isfinite(v)) return;
-    sum += v;
-    sum2 += v * v;
-    ++n;
+/// The finite values added, with their mean, standard error and median.
+struct Values {
+  std::vector<double> v;
+  void add(double x) {
+    if (std::isfinite(x)) v.push_back(x);
   }
-  double mean() const { return n > 0 ? sum / n : kNaN; }
+  int n() const { return static_cast<int>(v.size()); }
+  double mean() const {
+    if (v.empty()) return kNaN;
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / n();
+  }
   double error() const {
-    if (n < 2) return kNaN;
+    if (n() < 2) return kNaN;
     const double m = mean();
-    return std::sqrt(std::max(0.0, (sum2 - n * m * m) / (n - 1)) / n);
+    double ss = 0;
+    for (double x : v) ss += (x - m) * (x - m);
+    return std::sqrt(ss / (n() - 1) / n());
+  }
+  double median() const {
+    if (v.empty()) return kNaN;
+    std::vector<double> w = v;
+    const std::size_t m = w.size() / 2;
+    std::nth_element(w.begin(), w.begin() + m, w.end());
+    if (w.size() % 2) return w[m];
+    return 0.5 * (w[m] + *std::max_element(w.begin(), w.begin() + m));
   }
 };
 
 double fraction(int k, int n) { return n > 0 ? static_cast<double>(k) / n : kNaN; }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  const std::size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  if (v.size() % 2) return v[m];
-  return 0.5 * (v[m] + *std::max_element(v.begin(), v.begin() + m));
-}
 
 }  // namespace
 
@@ -46,10 +50,9 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
   const std::size_t n = pressures.size();
   s.P = pressures;
   s.seeds = static_cast<int>(seeds.size());
-  std::vector<Mean> G(n), Gna(n), Gf(n), Gr(n);
-  std::vector<std::vector<double>> G_all(n), Gf_all(n), Gr_all(n);
+  std::vector<Values> G(n), Gna(n), Gf(n), Gr(n);
   std::vector<int> up(n, 0), upward(n, 0), with_eta(n, 0);
-  Mean G0;
+  Values G0;
   int eta_pos = 0, eta_na_pos = 0, eta_na_n = 0, jumps = 0;
   for (const SeedResult& r : seeds) {
     s.started += r.started ? 1 : 0;
@@ -57,9 +60,6 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
     for (std::size_t k = 0; k < n && k < r.G.size(); ++k) {
       if (!std::isfinite(r.G[k])) continue;
       G[k].add(r.G[k]);
-      G_all[k].push_back(r.G[k]);
-      Gf_all[k].push_back(r.G_f[k]);
-      Gr_all[k].push_back(r.G_r[k]);
       Gna[k].add(r.G_nonaffine[k]);
       Gf[k].add(r.G_f[k]);
       Gr[k].add(r.G_r[k]);
@@ -112,21 +112,21 @@ EnsembleStatistics ensemble_statistics(const std::vector<SeedResult>& seeds, con
     }
   }
   for (std::size_t k = 0; k < n; ++k) {
-    s.n.push_back(G[k].n);
+    s.n.push_back(G[k].n());
     s.G.push_back(G[k].mean());
     s.G_err.push_back(G[k].error());
     s.G_nonaffine.push_back(Gna[k].mean());
     s.G_f.push_back(Gf[k].mean());
     s.G_r.push_back(Gr[k].mean());
-    s.G_median.push_back(median(G_all[k]));
-    s.G_f_median.push_back(median(Gf_all[k]));
-    s.G_r_median.push_back(median(Gr_all[k]));
+    s.G_median.push_back(G[k].median());
+    s.G_f_median.push_back(Gf[k].median());
+    s.G_r_median.push_back(Gr[k].median());
     s.p_up.push_back(fraction(up[k], with_eta[k]));
-    s.p_upward_curvature.push_back(fraction(upward[k], G[k].n));
+    s.p_upward_curvature.push_back(fraction(upward[k], G[k].n()));
   }
   s.G0 = G0.mean();
   s.G0_err = G0.error();
-  s.n_G0 = G0.n;
+  s.n_G0 = G0.n();
   s.frac_eta_positive = fraction(eta_pos, static_cast<int>(s.families.eta.size()));
   s.frac_eta_nonaffine_positive = fraction(eta_na_pos, eta_na_n);
   s.jump_fraction = fraction(jumps, s.window_events);
