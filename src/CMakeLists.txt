@@ -24,6 +24,7 @@ add_library(phigamma_core
   minimize/relax_at_pressure.cpp
   mechanics/rattlers.cpp
   mechanics/state_summary.cpp
+  util/sparse_eigen.cpp
   mechanics/gauged_sparse.cpp
   mechanics/linear_response.cpp
   mechanics/strain_steps.cpp

@@ -128,6 +128,20 @@ class Engine {
     return pt;
   }
   void set_family(const FrozenNetwork& fam) { m_fam.emplace(fam); }
+  FrozenNetwork family_of(const Packing& p) const {
+    return FrozenNetwork::of_state(p, FrozenNetwork::kForceFreeOverlap, m_opt.linear_algebra);
+  }
+  FloppyParticles floppy_of(const Packing& p, const std::vector<Term>& terms) const {
+    RattlerOptions ro;
+    ro.linear_algebra = m_opt.linear_algebra;
+    return find_floppy_particles(p, terms, ro);
+  }
+  /// Linear response with the family's linear algebra.
+  static LinearResponseOptions response_options(const FrozenNetwork& fam) {
+    LinearResponseOptions o;
+    o.linear_algebra = fam.is_sparse() ? LinearAlgebra::sparse : LinearAlgebra::dense;
+    return o;
+  }
   // --- records
   Sample sample(const Point& pt, const FrozenNetwork& fam);
   void add_sample(FamilyRecord& f, const Point& pt) {
@@ -295,7 +309,7 @@ Point Engine::make_point(Packing p) {
 
 double Engine::linear_G(const Packing& p, const FrozenNetwork& fam) {
   const FrozenEvaluation e = fam.evaluate(p);
-  return linear_response(p, e.terms, fam.floppy()).G();
+  return linear_response(p, e.terms, fam.floppy(), response_options(fam)).G();
 }
 
 Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
@@ -313,7 +327,7 @@ Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
   s.min_eigenvalue = kNaN;
   if (m_opt.detail == SampleDetail::basic) return s;
   s.min_eigenvalue = fam.stability(pt.p, m_opt.kind, e);
-  const LinearResponse lr = linear_response(pt.p, e.terms, fam.floppy());
+  const LinearResponse lr = linear_response(pt.p, e.terms, fam.floppy(), response_options(fam));
   s.G = lr.G();
   s.G_affine = lr.G_affine();
   s.G_nonaffine = lr.G_nonaffine();
@@ -649,16 +663,16 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   // balance, presses on every wall of its cage (at lo it touches only the wall FIRE stopped at):
   // those contacts, and any within round-off of touching, form the new network.
   Packing touching = at_hi.p;
-  FrozenNetwork fam2 = FrozenNetwork::of_state(touching);
+  FrozenNetwork fam2 = family_of(touching);
   {
     const auto all = candidate_terms(touching, find_pair_images(touching, 0.0, PairSearch::automatic), true);
     std::vector<Term> near;
     for (const Term& t : all) {
       if (t.g.r < t.sigma * (1 + 1e-9)) near.push_back(t);
     }
-    FloppyParticles floppy = find_floppy_particles(touching, near);
+    FloppyParticles floppy = floppy_of(touching, near);
     Network backbone = network_of(backbone_terms(near, floppy));
-    fam2 = FrozenNetwork(touching, std::move(backbone), std::move(floppy));
+    fam2 = FrozenNetwork(touching, std::move(backbone), std::move(floppy), m_opt.linear_algebra);
   }
   Point np;
   const bool stable = fam2.stability(touching, m_opt.kind, fam2.evaluate(touching)) > 1e-12;
@@ -670,7 +684,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     Packing after = caged.p;
     relax(after, m_opt.relax);
     if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target).packing;
-    set_family(FrozenNetwork::of_state(after));
+    set_family(family_of(after));
     if (!m_fam->correct(after, m_opt.kind, m_opt.P_target).converged) {
       m_res.message = "corrector failed after a rattler was caged";
       return false;
@@ -735,14 +749,14 @@ bool Engine::relax_after_jump(Packing& past) {
       m_res.message = "relaxation after a jump change produced crossed segments";
       continue;
     }
-    set_family(FrozenNetwork::of_state(past));
+    set_family(family_of(past));
     Packing corrected = past;
     CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
     // A rattler that FIRE left touching its cage (overlaps at the force tolerance) is pressed to
     // zero overlap by the corrector: those contacts carry no force; the family is re-derived
     // without them (the particle is a rattler of it).
     if (c.converged) {
-      FrozenNetwork without = FrozenNetwork::of_state(corrected);
+      FrozenNetwork without = family_of(corrected);
       if (without.network().terms.size() != m_fam->network().terms.size()) {
         Packing again = corrected;
         const FrozenNetwork previous = *m_fam;
@@ -817,12 +831,12 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
     Network net;
     for (const auto& [k, s] : terms) net.terms.push_back(s);
     const auto frozen = frozen_terms(ev.p, net.terms, true);
-    FloppyParticles floppy = find_floppy_particles(ev.p, frozen);
+    FloppyParticles floppy = floppy_of(ev.p, frozen);
     Network backbone = network_of(backbone_terms(frozen, floppy));
     // network_of() re-derives projection states from the geometry; keep the intended ones.
     std::map<TermKey, TermState> intended = terms;
     for (TermState& s : backbone.terms) s = intended[s.key];
-    fam2.emplace(ev.p, std::move(backbone), std::move(floppy));
+    fam2.emplace(ev.p, std::move(backbone), std::move(floppy), m_opt.linear_algebra);
     const FrozenEvaluation e2 = fam2->evaluate(ev.p);
     const double stab = fam2->stability(ev.p, m_opt.kind, e2);
     const Tangent t2 = fam2->tangent(ev.p, m_opt.kind, e2);
@@ -920,7 +934,7 @@ PathResult Engine::run(const Packing& start) {
     bool polished = false;
     if (unbalanced && !terms.empty()) {
       Packing q = p0;
-      const FrozenNetwork f = FrozenNetwork::of_state(q);
+      const FrozenNetwork f = family_of(q);
       if (f.correct(q, m_opt.kind, m_opt.P_target).converged && balanced_state(q)) {
         p0 = q;
         polished = true;
@@ -940,7 +954,7 @@ PathResult Engine::run(const Packing& start) {
   // every test function of its terms is on the valid side.
   Point cur;
   for (int attempt = 0;; ++attempt) {
-    set_family(FrozenNetwork::of_state(p0));
+    set_family(family_of(p0));
     const CorrectorResult c0 = m_fam->correct(p0, m_opt.kind, m_opt.P_target);
     if (!c0.converged) {
       m_res.message = "the corrector does not converge at the start state";

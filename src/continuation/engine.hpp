@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "continuation/records.hpp"
+#include "util/linear_algebra.hpp"
 #include "minimize/relax.hpp"
 #include "model/packing.hpp"
 
@@ -44,6 +45,8 @@ struct EngineOptions {
   /// old family, with FIRE then Newton; pressure paths then restore P_t by the paper protocol.
   double jump_offset = 1e-6;
   RelaxOptions relax;
+  /// Dense or sparse Hessian solves and eigenvalues (automatic: sparse above kDenseDofLimit).
+  LinearAlgebra linear_algebra = LinearAlgebra::automatic;
   int max_events = 100000;
   /// Progress: (tau, events so far); return false to stop.
   std::function<bool(double, int)> observer;

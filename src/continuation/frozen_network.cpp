@@ -56,10 +56,12 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
   return x - Z * (Z.transpose() * x);
 }
 
-FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy)
+FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy, LinearAlgebra la)
     : m_network(std::move(backbone)), m_floppy(std::move(floppy)) {
   m_dofs = non_rattler_dofs(p, m_floppy);
   const int n = static_cast<int>(m_dofs.size());
+  m_sparse = n > 0 && use_sparse(la, n, m_floppy.extra_zero_modes);
+  if (m_sparse) m_gauge = gauge_modes(p, m_dofs, m_floppy);
   m_translations = Eigen::MatrixXd::Zero(n, 2);
   for (int a = 0; a < n; ++a) {
     const int c = m_dofs[a] % p.dof_per_particle();
@@ -71,14 +73,16 @@ FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles
   }
 }
 
-FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap) {
+FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap, LinearAlgebra la) {
   std::vector<Term> terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), true);
   double largest = 0;
   for (const Term& t : terms) largest = std::max(largest, t.sigma - t.g.r);
   std::erase_if(terms, [&](const Term& t) { return t.sigma - t.g.r <= min_overlap * largest; });
-  FloppyParticles floppy = find_floppy_particles(p, terms);
+  RattlerOptions ro;
+  ro.linear_algebra = la;
+  FloppyParticles floppy = find_floppy_particles(p, terms, ro);
   Network backbone = network_of(backbone_terms(terms, floppy));
-  return FrozenNetwork(p, std::move(backbone), std::move(floppy));
+  return FrozenNetwork(p, std::move(backbone), std::move(floppy), la);
 }
 
 FrozenEvaluation FrozenNetwork::evaluate(const Packing& p) const {
@@ -89,18 +93,30 @@ FrozenEvaluation FrozenNetwork::evaluate(const Packing& p) const {
   e.Sigma = shear_stress(e.terms, p.box);
   const int n = static_cast<int>(m_dofs.size());
   const Eigen::VectorXd g = gradient(e.terms, p.n_dof());
-  const Eigen::MatrixXd H = hessian_dense(e.terms, p.n_dof());
   e.affine = affine_derivatives(e.terms, p.n_dof());
   e.g.resize(n);
-  e.H.resize(n, n);
   e.Xi.resize(n, 2);
   for (int a = 0; a < n; ++a) {
     e.g[a] = g[m_dofs[a]];
     e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
     e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
-    for (int b = 0; b < n; ++b) e.H(a, b) = H(m_dofs[a], m_dofs[b]);
   }
+  if (m_sparse) {
+    e.Hs = restrict_to(hessian_sparse(e.terms, p.n_dof()), m_dofs);
+    return e;
+  }
+  const Eigen::MatrixXd H = hessian_dense(e.terms, p.n_dof());
+  e.H.resize(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) e.H(a, b) = H(m_dofs[a], m_dofs[b]);
   return e;
+}
+
+Eigen::VectorXd FrozenNetwork::without_translations(const Eigen::VectorXd& v) const {
+  if (m_sparse) return v - m_translations * (m_translations.transpose() * v);
+  // The dense path keeps its projector product, and with it its results bit for bit.
+  const int n = static_cast<int>(v.size());
+  return (Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose()) * v;
 }
 
 Eigen::MatrixXd FrozenNetwork::stability_matrix(const Packing& p, PathKind kind,
@@ -117,7 +133,14 @@ Eigen::MatrixXd FrozenNetwork::stability_matrix(const Packing& p, PathKind kind,
   return K;
 }
 
+GaugedSparseMatrix FrozenNetwork::sparse_stability_matrix(const Packing& p, PathKind kind,
+                                                          const FrozenEvaluation& e, double P_target) const {
+  if (kind != PathKind::pressure) return GaugedSparseMatrix(e.Hs, m_gauge);
+  return GaugedSparseMatrix(e.Hs, m_gauge, e.Xi.col(1), e.affine.d2U(1, 1) + 4.0 * P_target * p.box.area());
+}
+
 double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
+  if (m_sparse) return sparse_stability_matrix(p, kind, e, e.P).min_eigenvalue();
   const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
   const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(K.rows(), 1);
   return gauged_solve(K, zero, 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes)).min_eigenvalue;
@@ -127,7 +150,6 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   CorrectorResult res;
   const int n = static_cast<int>(m_dofs.size());
   const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
-  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
   // Merit in force units: max |dU/dq| and, for pressure paths, |P - P_t| L.
   auto merit = [&](const FrozenEvaluation& e, const Packing& s) {
     const double r = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
@@ -161,20 +183,21 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
       break;  // at the round-off floor (~1e-15 in force units): one step that gains nothing is enough
     }
     const double A = p.box.area();
-    const Eigen::MatrixXd K = stability_matrix(p, kind, e, P_target);
-    Eigen::VectorXd rhs(K.rows());
-    rhs.head(n) = -(Pi * e.g);
+    Eigen::VectorXd rhs(n + (kind == PathKind::pressure ? 1 : 0));
+    rhs.head(n) = -without_translations(e.g);
     if (kind == PathKind::pressure) rhs[n] = -(e.affine.dU[1] + 2.0 * P_target * A);
-    // The gauge modes (translations, sliders) come from an eigendecomposition; once the steps
-    // are small (the state, and so its slider modes, hardly moves) they are reused and the step
-    // is one LDLT solve in their complement.
     Eigen::MatrixXd step;
-    if (!translations_only && (zero_modes.cols() == 0 || !(last_step < 1e-6))) {
-      GaugedSolve sol = gauged_solve(K, rhs, n_zero);
+    if (m_sparse) {
+      step = sparse_stability_matrix(p, kind, e, P_target).solve(rhs);
+    } else if (!translations_only && (zero_modes.cols() == 0 || !(last_step < 1e-6))) {
+      // The gauge modes (translations, sliders) come from an eigendecomposition; once the steps
+      // are small (the state, and so its slider modes, hardly moves) they are reused and the
+      // step is one LDLT solve in their complement.
+      GaugedSolve sol = gauged_solve(stability_matrix(p, kind, e, P_target), rhs, n_zero);
       step = std::move(sol.x);
       zero_modes = std::move(sol.zero_modes);
     } else {
-      step = gauged_solve(K, rhs, zero_modes);
+      step = gauged_solve(stability_matrix(p, kind, e, P_target), rhs, zero_modes);
     }
     last_step = step.cwiseAbs().maxCoeff();
     const Eigen::MatrixXd& x = step;
@@ -209,29 +232,35 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
   const int n = static_cast<int>(m_dofs.size());
   const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
   t.v = Eigen::VectorXd::Zero(p.n_dof());
-  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
-  const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
-  Eigen::VectorXd rhs(K.rows());
+  Eigen::VectorXd rhs(n + (kind == PathKind::pressure ? 1 : 0));
   switch (kind) {
     case PathKind::phi:  // tau = gamma at fixed box size
       t.dgamma = 1.0;
-      rhs = -(Pi * e.Xi.col(0));
+      rhs = -without_translations(e.Xi.col(0));
       break;
     case PathKind::gamma: {  // tau = phi: ln lambda = -ln(phi)/2
       t.dlnlambda = -1.0 / (2.0 * packing_fraction(p));
-      rhs = -(Pi * e.Xi.col(1)) * t.dlnlambda;
+      rhs = -without_translations(e.Xi.col(1)) * t.dlnlambda;
       break;
     }
     case PathKind::pressure:  // tau = gamma, ln lambda free, P fixed
       t.dgamma = 1.0;
-      rhs.head(n) = -(Pi * e.Xi.col(0));
+      rhs.head(n) = -without_translations(e.Xi.col(0));
       rhs[n] = -e.affine.d2U(1, 0);
       break;
   }
-  const GaugedSolve s = gauged_solve(K, rhs, n_zero);
-  for (int a = 0; a < n; ++a) t.v[m_dofs[a]] = s.x(a, 0);
-  if (kind == PathKind::pressure) t.dlnlambda = s.x(n, 0);
-  t.min_eigenvalue = s.min_eigenvalue;
+  Eigen::VectorXd x;
+  if (m_sparse) {
+    const GaugedSparseMatrix K = sparse_stability_matrix(p, kind, e, e.P);
+    x = K.solve(rhs);
+    t.min_eigenvalue = K.min_eigenvalue();
+  } else {
+    const GaugedSolve s = gauged_solve(stability_matrix(p, kind, e, e.P), rhs, n_zero);
+    x = s.x.col(0);
+    t.min_eigenvalue = s.min_eigenvalue;
+  }
+  for (int a = 0; a < n; ++a) t.v[m_dofs[a]] = x[a];
+  if (kind == PathKind::pressure) t.dlnlambda = x[n];
   return t;
 }
 

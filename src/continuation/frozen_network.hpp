@@ -5,8 +5,11 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include "continuation/path.hpp"
+#include "mechanics/gauged_sparse.hpp"
+#include "util/linear_algebra.hpp"
 #include "mechanics/rattlers.hpp"
 #include "model/affine.hpp"
 #include "model/contact_network.hpp"
@@ -21,7 +24,8 @@ struct FrozenEvaluation {
   std::vector<Term> terms;   ///< frozen terms (with Hessians)
   double U = 0, P = 0, Sigma = 0;
   Eigen::VectorXd g;         ///< dU/dq on the free dofs
-  Eigen::MatrixXd H;         ///< d2U/dq2 on the free dofs
+  Eigen::MatrixXd H;         ///< d2U/dq2 on the free dofs (dense path; empty on the sparse one)
+  Eigen::SparseMatrix<double> Hs;  ///< the same, sparse path (empty on the dense one)
   AffineDerivatives affine;  ///< on all of q
   Eigen::MatrixXd Xi;        ///< n_free x 2 (shear, scaling)
 };
@@ -45,19 +49,23 @@ struct CorrectorResult {
 /// The frozen problem of one family.
 class FrozenNetwork {
  public:
-  FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy);
+  FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy,
+                LinearAlgebra la = LinearAlgebra::automatic);
   /// The family of a (relaxed) state: backbone of the true active terms, rattlers and sliders.
   /// Terms whose overlap is below `min_overlap` times the largest overlap carry no force and are
   /// left out: minimisation leaves a rattler touching its cage with overlaps at the force
   /// tolerance, and a Newton solve on a network holding them drives them to round-off, where they
   /// neither carry force nor move (they would open and close at random along the path).
-  static FrozenNetwork of_state(const Packing& p, double min_overlap = kForceFreeOverlap);
+  static FrozenNetwork of_state(const Packing& p, double min_overlap = kForceFreeOverlap,
+                                LinearAlgebra la = LinearAlgebra::automatic);
   /// Overlaps below this fraction of the largest overlap of a state count as carrying no force.
   static constexpr double kForceFreeOverlap = 1e-8;
 
   const Network& network() const { return m_network; }
   const FloppyParticles& floppy() const { return m_floppy; }
   const std::vector<int>& free_dofs() const { return m_dofs; }
+  /// Whether the solves use the sparse path (mechanics/gauged_sparse) instead of dense ones.
+  bool is_sparse() const { return m_sparse; }
 
   FrozenEvaluation evaluate(const Packing& p) const;
   /// Newton on the frozen energy at the box of p (gamma and phi paths), or on (q, ln lambda) with
@@ -74,10 +82,16 @@ class FrozenNetwork {
  private:
   Eigen::MatrixXd stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
                                    double P_target) const;
+  Eigen::VectorXd without_translations(const Eigen::VectorXd& v) const;
+  /// The sparse counterpart: H, bordered by (Xi_lambda, U_lambda lambda + 4 P_t A) for pressure paths.
+  GaugedSparseMatrix sparse_stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
+                                             double P_target) const;
   Network m_network;
   FloppyParticles m_floppy;
   std::vector<int> m_dofs;
   Eigen::MatrixXd m_translations;  ///< n_free x 2, orthonormal
+  bool m_sparse = false;
+  GaugeModes m_gauge;  ///< sparse path only
 };
 
 /// Solve M x = b with the pseudo-inverse of a symmetric M after dropping the `n_zero` eigenvalues

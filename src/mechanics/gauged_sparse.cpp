@@ -11,28 +11,13 @@
 #include <Eigen/QR>
 #include <Eigen/SparseCholesky>
 
+#include "util/sparse_eigen.hpp"
+
 namespace phigamma {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
-bool use_sparse(LinearAlgebra choice, int n_free, const FloppyParticles& f) {
-  if (choice == LinearAlgebra::dense || f.extra_zero_modes > 0) return false;
-  return choice == LinearAlgebra::sparse || n_free > kDenseDofLimit;
-}
-
 namespace {
-
-/// A fixed, non-degenerate start vector (reproducible bit for bit).
-Eigen::VectorXd start_vector(int n, int column = 0) {
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = std::sin(1.0 + 2.3 * i + 0.77 * column * (i + 1)) + 0.05;
-  return v;
-}
-
-Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& A) {
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
-  return qr.householderQ() * Eigen::MatrixXd::Identity(A.rows(), A.cols());
-}
 
 /// The pinned, shifted matrix M[r, r] + penalty + shift I with r = all positions but the pinned.
 struct Reduction {
@@ -76,54 +61,6 @@ double max_abs_diagonal(const SpMat& M) {
     for (SpMat::InnerIterator it(M, k); it; ++it)
       if (it.row() == it.col()) d = std::max(d, std::abs(it.value()));
   return std::max(d, 1e-300);
-}
-
-struct RitzPair {
-  double theta = 0;
-  Eigen::VectorXd y;
-};
-
-/// Lanczos with full reorthogonalisation on a symmetric operator `op` (which keeps vectors in the
-/// subspace that `proj` projects onto): the Ritz pair at the largest (or smallest) end, converged to
-/// a residual tol |theta| or to the invariant subspace found. C. Lanczos, J. Res. NBS 45, 255 (1950).
-template <class Op, class Proj>
-RitzPair lanczos_extreme(int n, const Op& op, const Proj& proj, bool largest, int dimension) {
-  constexpr double tol = 1e-11;
-  RitzPair out;
-  out.theta = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd v = start_vector(n);
-  proj(v);
-  if (!(v.norm() > 0) || dimension <= 0) return out;
-  const int max_iter = std::min(dimension, 200);
-  Eigen::MatrixXd V(n, max_iter);
-  std::vector<double> alpha, beta;
-  V.col(0) = v / v.norm();
-  for (int j = 0; j < max_iter; ++j) {
-    Eigen::VectorXd w = op(V.col(j));
-    proj(w);
-    alpha.push_back(V.col(j).dot(w));
-    for (int pass = 0; pass < 2; ++pass) w -= V.leftCols(j + 1) * (V.leftCols(j + 1).transpose() * w);
-    const double b = w.norm();
-    const int m = j + 1;
-    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
-    for (int i = 0; i < m; ++i) {
-      T(i, i) = alpha[i];
-      if (i + 1 < m) T(i, i + 1) = T(i + 1, i) = beta[i];
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(T);
-    const int k = largest ? m - 1 : 0;
-    const double theta = es.eigenvalues()[k];
-    const double residual = std::abs(b * es.eigenvectors()(m - 1, k));
-    const double scale = std::max(std::abs(es.eigenvalues()[0]), std::abs(es.eigenvalues()[m - 1]));
-    if (residual <= tol * std::abs(theta) || b <= 1e-14 * scale || m == max_iter) {
-      out.theta = theta;
-      out.y = V.leftCols(m) * es.eigenvectors().col(k);
-      return out;
-    }
-    beta.push_back(b);
-    V.col(j + 1) = w / b;
-  }
-  return out;
 }
 
 }  // namespace
@@ -405,44 +342,6 @@ Eigen::MatrixXd null_space_beyond_translations(const SpMat& M, const GaugeModes&
   const Eigen::MatrixXd T = z.basis.leftCols(2);
   Zfull -= T * (T.transpose() * Zfull);
   return orthonormal_columns(Zfull);
-}
-
-NegativeCurvature negative_curvature(const SpMat& M, double shift) {
-  NegativeCurvature out;
-  const int n = static_cast<int>(M.rows());
-  if (n == 0) return out;
-  SpMat A = M;
-  for (int i = 0; i < n; ++i) A.coeffRef(i, i) += shift;
-  Eigen::SimplicialLDLT<SpMat> ldlt(A);
-  if (ldlt.info() != Eigen::Success) return out;
-  out.negative = static_cast<int>((ldlt.vectorD().array() < 0).count());
-  if (out.negative == 0) return out;
-  auto op = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd { return ldlt.solve(v); };
-  auto proj = [](Eigen::VectorXd&) {};
-  const RitzPair r = lanczos_extreme(n, op, proj, false, n);
-  if (!(r.theta < 0)) {
-    out.negative = 0;
-    return out;
-  }
-  out.value = 1.0 / r.theta - shift;
-  out.vector = r.y.normalized();
-  return out;
-}
-
-double largest_eigenvalue_magnitude(const SpMat& M) {
-  const int n = static_cast<int>(M.rows());
-  if (n == 0) return 0;
-  Eigen::VectorXd x = start_vector(n).normalized();
-  double lam = 0;
-  for (int it = 0; it < 300; ++it) {
-    const Eigen::VectorXd y = M * x;
-    const double ny = y.norm();
-    if (!(ny > 0)) return 0;
-    if (std::abs(ny - lam) <= 1e-6 * ny && it > 5) return ny;
-    lam = ny;
-    x = y / ny;
-  }
-  return lam;
 }
 
 }  // namespace phigamma

@@ -9,17 +9,11 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "util/linear_algebra.hpp"
 #include "mechanics/rattlers.hpp"
 #include "model/packing.hpp"
 
 namespace phigamma {
-
-/// Which linear algebra the stiffness solves use. `automatic` is dense up to kDenseDofLimit free
-/// degrees of freedom and sparse above (dense where the sparse path cannot know the zero modes:
-/// collective floppy modes, FloppyParticles::extra_zero_modes > 0).
-enum class LinearAlgebra { automatic, dense, sparse };
-inline constexpr int kDenseDofLimit = 400;
-bool use_sparse(LinearAlgebra choice, int n_free, const FloppyParticles& f);
 
 /// The known zero modes of the Hessian on a list of free dofs (positions into that list).
 struct GaugeModes {
@@ -94,20 +88,5 @@ class GaugedSparseMatrix {
 /// shift-invert subspace iteration on M with one particle pinned, shifted by tau / 10.
 Eigen::MatrixXd null_space_beyond_translations(const Eigen::SparseMatrix<double>& M,
                                                const GaugeModes& z, double tau);
-
-/// A direction of negative curvature of a sparse symmetric M whose zero modes are unknown (the
-/// full Hessian of a packing with its rattlers, next to a saddle): the eigenpair of the negative
-/// eigenvalue nearest zero, by shift-invert Lanczos on M + shift I (shift > 0 keeps zero modes
-/// regular). `negative` = 0 (and no vector) if M + shift I has no negative eigenvalue.
-struct NegativeCurvature {
-  int negative = 0;
-  double value = 0;
-  Eigen::VectorXd vector;
-};
-NegativeCurvature negative_curvature(const Eigen::SparseMatrix<double>& M, double shift);
-
-/// The largest |eigenvalue| of a symmetric sparse M, to a few per cent (power iteration from a
-/// fixed start vector): the scale of relative eigenvalue thresholds.
-double largest_eigenvalue_magnitude(const Eigen::SparseMatrix<double>& M);
 
 }  // namespace phigamma

@@ -1,4 +1,4 @@
-// Linear response by a dense pseudo-inverse on the non-rattler space.
+// Linear response by a pseudo-inverse of H on the non-rattler space (dense, or sparse at large N).
 #include "mechanics/linear_response.hpp"
 
 #include <cmath>
@@ -6,9 +6,32 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "mechanics/gauged_sparse.hpp"
 #include "model/energy.hpp"
 
 namespace phigamma {
+namespace {
+
+void sparse_response(const Packing& p, const std::vector<Term>& terms, const FloppyParticles& floppy,
+                     const std::vector<int>& dofs, const AffineDerivatives& ad, LinearResponse& lr) {
+  const int n = static_cast<int>(dofs.size());
+  const GaugedSparseMatrix H(restrict_to(hessian_sparse(terms, p.n_dof()), dofs), gauge_modes(p, dofs, floppy));
+  Eigen::MatrixXd Xi(n, 2);
+  for (int a = 0; a < n; ++a) {
+    Xi(a, 0) = ad.Xi[0][dofs[a]];
+    Xi(a, 1) = ad.Xi[1][dofs[a]];
+  }
+  const Eigen::MatrixXd V = H.solve(Xi);  // H^+ Xi
+  lr.min_eigenvalue = H.min_eigenvalue();
+  const Eigen::MatrixXd& Z = H.zero_modes();
+  lr.dropped_modes = static_cast<int>(Z.cols()) - 2;
+  if (lr.dropped_modes > 0) lr.xi_on_dropped = (Z.rightCols(lr.dropped_modes).transpose() * Xi).cwiseAbs().maxCoeff();
+  lr.d2U_relaxed = ad.d2U - Xi.transpose() * V;
+  for (int mu = 0; mu < 2; ++mu)
+    for (int a = 0; a < n; ++a) lr.nonaffine_velocity[mu][dofs[a]] = -V(a, mu);
+}
+
+}  // namespace
 
 LinearResponse linear_response(const Packing& p, const std::vector<Term>& all_terms,
                                const FloppyParticles& floppy, const LinearResponseOptions& opt) {
@@ -24,6 +47,10 @@ LinearResponse linear_response(const Packing& p, const std::vector<Term>& all_te
   lr.nonaffine_velocity = {Eigen::VectorXd::Zero(p.n_dof()), Eigen::VectorXd::Zero(p.n_dof())};
   lr.d2U_relaxed = ad.d2U;
   if (n == 0) return lr;
+  if (use_sparse(opt.linear_algebra, n, floppy.extra_zero_modes)) {
+    sparse_response(p, terms, floppy, dofs, ad, lr);
+    return lr;
+  }
 
   const Eigen::MatrixXd Hfull = hessian_dense(terms, p.n_dof());
   Eigen::MatrixXd H(n, n);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "util/linear_algebra.hpp"
 #include "mechanics/rattlers.hpp"
 #include "model/affine.hpp"
 #include "model/packing.hpp"
@@ -52,6 +53,10 @@ struct LinearResponseOptions {
   /// genuine quartic modes at P = 1e-7 (lambda ~ 0.08 P ~ 8e-9, carrying Xi weight), a silent
   /// 5e-5 error in G. Exact zero modes sit at ~1e-16 lambda_max, so 1e-12 separates them safely.
   double threshold = 1e-12;
+  /// Dense: the pseudo-inverse above. Sparse (large N): H^+ on the complement of the translations
+  /// and the sliders' axial modes (mechanics/gauged_sparse); the same for stable states, where
+  /// those are the only zero modes. Unstable modes are kept there, not dropped.
+  LinearAlgebra linear_algebra = LinearAlgebra::automatic;
 };
 
 /// `terms` are the active terms with Hessians; `floppy` the rattlers: their rows are dropped and

@@ -1,12 +1,15 @@
 // Rattler and slider detection: contact-count rule plus Hessian null space.
 #include "mechanics/rattlers.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
 
+#include "mechanics/gauged_sparse.hpp"
 #include "model/contact_network.hpp"
 #include "model/energy.hpp"
+#include "util/sparse_eigen.hpp"
 
 namespace phigamma {
 
@@ -57,6 +60,39 @@ void apply_count_rule(const Packing& p, const std::vector<Term>& active, FloppyP
   }
 }
 
+/// Zero modes beyond the translations T of H on `dofs`: eigenvectors of H + lambda_max T T^T with
+/// |eigenvalue| <= threshold lambda_max.
+Eigen::MatrixXd dense_zero_modes(const std::vector<Term>& active, int n_dof, const std::vector<int>& dofs,
+                                 const Eigen::MatrixXd& T, double threshold) {
+  const int n = static_cast<int>(dofs.size());
+  const Eigen::MatrixXd Hfull = hessian_dense(active, n_dof);
+  Eigen::MatrixXd H(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) H(a, b) = Hfull(dofs[a], dofs[b]);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es0(H);
+  const double lmax = std::max(es0.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  H += lmax * T * T.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+  const double tau = threshold * lmax;
+  std::vector<int> zero;
+  for (int k = 0; k < n; ++k) {
+    if (std::abs(es.eigenvalues()[k]) <= tau) zero.push_back(k);
+  }
+  Eigen::MatrixXd Z(n, zero.size());
+  for (size_t k = 0; k < zero.size(); ++k) Z.col(k) = es.eigenvectors().col(zero[k]);
+  return Z;
+}
+
+/// The same by sparse shift-invert subspace iteration (mechanics/gauged_sparse).
+Eigen::MatrixXd sparse_zero_modes(const Packing& p, const std::vector<Term>& active, const std::vector<int>& dofs,
+                                  double threshold) {
+  const Eigen::SparseMatrix<double> H = restrict_to(hessian_sparse(active, p.n_dof()), dofs);
+  FloppyParticles none;
+  none.rattler.assign(p.N(), 0);
+  const GaugeModes z = gauge_modes(p, dofs, none);
+  return null_space_beyond_translations(H, z, threshold * std::max(largest_eigenvalue_magnitude(H), 1e-300));
+}
+
 }  // namespace
 
 FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>& active,
@@ -72,45 +108,32 @@ FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>&
     std::fill(f.slider.begin(), f.slider.end(), 0);
     f.extra_zero_modes = 0;
     if (n == 0) break;
-    const Eigen::MatrixXd Hfull = hessian_dense(active, p.n_dof());
-    Eigen::MatrixXd H(n, n);
-    for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b) H(a, b) = Hfull(dofs[a], dofs[b]);
-    // Lift the two translations (over the non-rattlers) so that only non-trivial zero modes remain.
+    // The translations over the non-rattlers, and Z: an orthonormal basis of the other zero modes.
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 2);
     for (int a = 0; a < n; ++a) {
-      const int d = dofs[a];
-      const int i = d / p.dof_per_particle(), c = d % p.dof_per_particle();
-      (void)i;
+      const int c = dofs[a] % p.dof_per_particle();
       if (c < 2) T(a, c) = 1.0;
     }
     T.col(0).normalize();
     T.col(1).normalize();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es0(H);
-    const double lmax = std::max(es0.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
-    H += lmax * T * T.transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
-    const double tau = opt.zero_threshold * lmax;
-    std::vector<int> zero;
-    for (int k = 0; k < n; ++k) {
-      if (std::abs(es.eigenvalues()[k]) <= tau) zero.push_back(k);
-    }
-    Eigen::MatrixXd Z(n, zero.size());
-    for (size_t k = 0; k < zero.size(); ++k) Z.col(k) = es.eigenvectors().col(zero[k]);
+    const Eigen::MatrixXd Z = use_sparse(opt.linear_algebra, n)
+                                  ? sparse_zero_modes(p, active, dofs, opt.zero_threshold)
+                                  : dense_zero_modes(active, p.n_dof(), dofs, T, opt.zero_threshold);
+    const int n_zero_modes = static_cast<int>(Z.cols());
     // Per-particle tests: all dofs in the null space -> rattler; axial translation -> slider.
     // Z is orthogonal to the lifted translations, so test the part of each vector orthogonal
     // to them (a single particle's motion has weight 1/N' on the global translations).
     auto in_null_space = [&](Eigen::VectorXd e) {
       e -= T * (T.transpose() * e);
       const double e2 = e.squaredNorm();
-      return !zero.empty() && e2 > 0 && (Z.transpose() * e).squaredNorm() > (1.0 - 1e-6) * e2;
+      return n_zero_modes > 0 && e2 > 0 && (Z.transpose() * e).squaredNorm() > (1.0 - 1e-6) * e2;
     };
     bool new_rattler = false;
     int a = 0;
     for (int i = 0; i < p.N(); ++i) {
       if (f.rattler[i]) continue;
       const int nd = p.dof_per_particle();
-      bool all_free = !zero.empty();
+      bool all_free = n_zero_modes > 0;
       for (int c = 0; c < nd && all_free; ++c) {
         Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
         e[a + c] = 1.0;
@@ -131,7 +154,7 @@ FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>&
       a += nd;
     }
     if (!new_rattler) {
-      f.extra_zero_modes = static_cast<int>(zero.size()) - f.n_sliders;
+      f.extra_zero_modes = n_zero_modes - f.n_sliders;
       break;
     }
     apply_count_rule(p, active, f);

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "util/linear_algebra.hpp"
 #include "model/packing.hpp"
 #include "model/terms.hpp"
 
@@ -23,7 +24,9 @@ struct RattlerOptions {
   /// ~1e-16 lambda_max; quartic modes (eigenvalues ~P times a prefactor that can be small) must
   /// stay above it down to P ~ 1e-7, hence 1e-12.
   double zero_threshold = 1e-12;
-  bool use_null_space = true;  ///< the Hessian null-space check (dense, O(n^3))
+  bool use_null_space = true;  ///< the Hessian null-space check
+  /// Dense eigendecomposition (O(n^3)) or sparse shift-invert subspace iteration for the null space.
+  LinearAlgebra linear_algebra = LinearAlgebra::automatic;
 };
 
 /// Operational definition (documented in README.md): iteratively remove disks with fewer than 3

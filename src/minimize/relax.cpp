@@ -9,6 +9,8 @@
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
 #include "model/terms.hpp"
+#include "util/linear_algebra.hpp"
+#include "util/sparse_eigen.hpp"
 
 namespace phigamma {
 namespace {
@@ -28,9 +30,17 @@ double mean_contact_force(const Packing& p, NeighbourList& nl) {
 /// length that lower the energy most). Returns false if no such step lowers the energy.
 bool escape_saddle(Packing& p, NeighbourList& nl, const GradientObjective& f) {
   const auto terms = active_terms(p, nl.pairs(p), true);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(hessian_dense(terms, p.n_dof()));
-  if (es.eigenvalues()[0] >= 0) return false;
-  const Eigen::VectorXd v = es.eigenvectors().col(0);
+  Eigen::VectorXd v;
+  if (!use_sparse(LinearAlgebra::automatic, p.n_dof())) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(hessian_dense(terms, p.n_dof()));
+    if (es.eigenvalues()[0] >= 0) return false;
+    v = es.eigenvectors().col(0);
+  } else {  // large N: the negative direction nearest zero (rattlers and translations are zero modes)
+    const Eigen::SparseMatrix<double> H = hessian_sparse(terms, p.n_dof());
+    const NegativeCurvature nc = negative_curvature(H, 1e-12 * largest_eigenvalue_magnitude(H));
+    if (nc.negative == 0) return false;
+    v = nc.vector;
+  }
   Eigen::VectorXd g;
   const double U0 = f(p.q, g);
   double best = U0;

@@ -12,8 +12,53 @@
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
 #include "model/terms.hpp"
+#include "util/linear_algebra.hpp"
+#include "util/sparse_eigen.hpp"
 
 namespace phigamma {
+
+namespace {
+
+/// The direction of most negative curvature of the enthalpy Hessian in (x, s),
+///   K = [[S H S, S Xi_lambda], [.., U_lambda lambda + 4 P_t A]],  S = diag(dq/dx),
+/// or an empty vector if K has no eigenvalue below -1e-14 lambda_max. Large N: sparse, and the
+/// negative direction nearest zero instead of the most negative one.
+Eigen::VectorXd enthalpy_negative_direction(const std::vector<Term>& terms, int n, const Eigen::VectorXd& scale,
+                                            const AffineDerivatives& ad, double four_PA) {
+  if (!use_sparse(LinearAlgebra::automatic, n + 1)) {
+    const Eigen::MatrixXd H = hessian_dense(terms, n);
+    Eigen::MatrixXd K(n + 1, n + 1);
+    K.topLeftCorner(n, n) = scale.asDiagonal() * H * scale.asDiagonal();
+    K.topRightCorner(n, 1) = scale.cwiseProduct(ad.Xi[1]);
+    K.bottomLeftCorner(1, n) = K.topRightCorner(n, 1).transpose();
+    K(n, n) = ad.d2U(1, 1) + four_PA;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K);
+    const double lmax = es.eigenvalues().cwiseAbs().maxCoeff();
+    if (es.eigenvalues()[0] >= -1e-14 * lmax) return {};
+    return es.eigenvectors().col(0);
+  }
+  const Eigen::SparseMatrix<double> H = hessian_sparse(terms, n);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(H.nonZeros() + 2 * n + 1);
+  for (int k = 0; k < H.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it)
+      trip.emplace_back(it.row(), it.col(), scale[it.row()] * it.value() * scale[it.col()]);
+  for (int a = 0; a < n; ++a) {
+    const double b = scale[a] * ad.Xi[1][a];
+    if (b == 0) continue;
+    trip.emplace_back(a, n, b);
+    trip.emplace_back(n, a, b);
+  }
+  trip.emplace_back(n, n, ad.d2U(1, 1) + four_PA);
+  Eigen::SparseMatrix<double> K(n + 1, n + 1);
+  K.setFromTriplets(trip.begin(), trip.end());
+  const double lmax = largest_eigenvalue_magnitude(K);
+  const NegativeCurvature nc = negative_curvature(K, 1e-12 * lmax);
+  if (nc.negative == 0 || nc.value >= -1e-14 * lmax) return {};
+  return nc.vector;
+}
+
+}  // namespace
 
 RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
   if (!(P_t > 0)) throw std::invalid_argument("target pressure must be positive");
@@ -74,19 +119,11 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     const double lam = std::exp(x[n]);
     const auto terms = active_terms(work, find_pair_images(work, 0.0, PairSearch::automatic), true);
     if (terms.empty()) break;
-    const Eigen::MatrixXd H = hessian_dense(terms, n);
     const AffineDerivatives ad = affine_derivatives(terms, n);
-    Eigen::MatrixXd K(n + 1, n + 1);
     Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);  // dq/dx: positions scale with the box
     for (int i = 0; i < work.N(); ++i) scale[work.dof_x(i)] = scale[work.dof_y(i)] = lam;
-    K.topLeftCorner(n, n) = scale.asDiagonal() * H * scale.asDiagonal();
-    K.topRightCorner(n, 1) = scale.cwiseProduct(ad.Xi[1]);
-    K.bottomLeftCorner(1, n) = K.topRightCorner(n, 1).transpose();
-    K(n, n) = ad.d2U(1, 1) + 4.0 * P_t * work.box.area();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K);
-    const double lmax = es.eigenvalues().cwiseAbs().maxCoeff();
-    if (es.eigenvalues()[0] >= -1e-14 * lmax) break;
-    const Eigen::VectorXd v = es.eigenvectors().col(0);
+    const Eigen::VectorXd v = enthalpy_negative_direction(terms, n, scale, ad, 4.0 * P_t * work.box.area());
+    if (v.size() == 0) break;
     Eigen::VectorXd g;
     const double H0 = f(x, g);
     double best = H0;

@@ -26,3 +26,8 @@ add_executable(bench_ensemble bench_ensemble.cpp)
 target_compile_definitions(bench_ensemble PRIVATE PHIGAMMA_BIN="$<TARGET_FILE:phigamma>"
                                                   PHIGAMMA_MPIRUN="${PHIGAMMA_MPIRUN}")
 add_dependencies(bench_ensemble phigamma)
+
+# Issue 6, large N (informative): dense against sparse linear algebra per continuation operation
+# for N = 64 ... 512, and a short sparse pressure path. Usage: build/tests/bench/bench_sparse 1 1e-4
+add_executable(bench_sparse bench_sparse.cpp)
+target_link_libraries(bench_sparse PRIVATE phigamma::core)

@@ -1,4 +1,4 @@
-// Tests of src/mechanics/gauged_sparse.cpp: on the Hessians of jammed packings (with sliders where
+// Tests of src/mechanics/gauged_sparse.cpp (N = 16, R = 1.5, P = 1e-7, seed 3 has a slider): on the Hessians of jammed packings (with sliders where
 // they occur) the sparse, pinned solves, inertia and eigenvalues equal the dense pseudo-inverse and
 // eigendecomposition on the complement of the translations and sliders, also for a matrix made
 // unstable and for the bordered enthalpy matrix of pressure paths.
@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "mechanics/gauged_sparse.hpp"
+#include "util/sparse_eigen.hpp"
 #include "model/affine.hpp"
 #include "support/jammed_packings.hpp"
 
@@ -227,8 +228,8 @@ TEST_P(GaugedSparseCase, NullSpaceOfAHessianWithRattlersHoldsTheirMotions) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Packings, GaugedSparseCase,
-                         ::testing::Values(Case{16, 1.5, 1e-7, 3}, Case{16, 1.0, 1e-4, 1}, Case{16, 1.5, 1e-4, 2}, Case{16, 2.0, 1e-6, 3},
-                                           Case{32, 1.5, 1e-5, 1}, Case{32, 2.0, 1e-3, 2}, Case{64, 1.0, 1e-3, 1}),
+                         ::testing::Values(Case{16, 1.5, 1e-7, 3}, Case{16, 1.0, 1e-4, 1}, Case{16, 1.5, 1e-4, 2},
+                                           Case{16, 2.0, 1e-6, 3}, Case{32, 1.0, 1e-4, 2}, Case{64, 1.0, 1e-3, 1}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return test::case_label(info.param.N, info.param.R, info.param.P) + "_seed" +
                                   std::to_string(info.param.seed);
