@@ -197,8 +197,9 @@ TEST_P(GaugedSparseCase, NullSpaceOfAHessianWithRattlersHoldsTheirMotions) {
   const Case c = GetParam();
   const CompressionResult& cr = test::jammed(c.N, c.R, c.P, c.seed);
   ASSERT_TRUE(cr.converged);
-  // All particles' dofs, rattlers included: every rattler dof, and each slider's axial motion,
-  // is a zero mode beyond the translations. Compare with the dense null space.
+  // All particles' dofs, rattlers included: free rattler dofs and sliders' axial motions are zero
+  // modes beyond the translations (a count-rule rattler with one contact is not free along it).
+  // Compare with the dense null space.
   const std::vector<Term> all = test::active_terms_of(cr.packing);
   FloppyParticles none;
   none.rattler.assign(cr.packing.N(), 0);
@@ -221,7 +222,6 @@ TEST_P(GaugedSparseCase, NullSpaceOfAHessianWithRattlersHoldsTheirMotions) {
   const Dense d = dense_complement(Hd, z.basis.leftCols(2));
   const int n_zero = static_cast<int>((d.lam.array().abs() <= 1e-12 * lmax).count());
   EXPECT_EQ(Zs.cols(), n_zero);
-  EXPECT_GE(n_zero, f.n_rattlers * cr.packing.dof_per_particle() + f.n_sliders);
   if (Zs.cols() == 0) return;
   EXPECT_LT((Hd * Zs).cwiseAbs().maxCoeff(), 1e-10 * lmax);
   EXPECT_LT((z.basis.leftCols(2).transpose() * Zs).cwiseAbs().maxCoeff(), 1e-12);
