@@ -62,15 +62,7 @@ FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles
   const int n = static_cast<int>(m_dofs.size());
   m_sparse = n > 0 && use_sparse(la, n, m_floppy.extra_zero_modes);
   if (m_sparse) m_gauge = gauge_modes(p, m_dofs, m_floppy);
-  m_translations = Eigen::MatrixXd::Zero(n, 2);
-  for (int a = 0; a < n; ++a) {
-    const int c = m_dofs[a] % p.dof_per_particle();
-    if (c < 2) m_translations(a, c) = 1.0;
-  }
-  if (n > 0) {
-    m_translations.col(0).normalize();
-    m_translations.col(1).normalize();
-  }
+  m_translations = translation_modes(p, m_dofs);
 }
 
 FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap, LinearAlgebra la) {

@@ -65,15 +65,25 @@ double max_abs_diagonal(const SpMat& M) {
 
 }  // namespace
 
+Eigen::MatrixXd translation_modes(const Packing& p, const std::vector<int>& dofs) {
+  const int n = static_cast<int>(dofs.size());
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 2);
+  for (int a = 0; a < n; ++a) {
+    const int c = dofs[a] % p.dof_per_particle();
+    if (c < 2) T(a, c) = 1.0;
+  }
+  if (n > 0) {
+    T.col(0).normalize();
+    T.col(1).normalize();
+  }
+  return T;
+}
+
 GaugeModes gauge_modes(const Packing& p, const std::vector<int>& dofs, const FloppyParticles& f) {
   GaugeModes z;
   const int n = static_cast<int>(dofs.size());
   const int dpp = p.dof_per_particle();
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, 2);
-  for (int a = 0; a < n; ++a) {
-    const int c = dofs[a] % dpp;
-    if (c < 2) B(a, c) = 1.0;
-  }
+  Eigen::MatrixXd B = translation_modes(p, dofs);
   for (int a = 0; a < n; ++a) {
     if (dofs[a] % dpp != 0) continue;
     const int i = dofs[a] / dpp;
@@ -90,10 +100,6 @@ GaugeModes gauge_modes(const Packing& p, const std::vector<int>& dofs, const Flo
     B.col(2 + s).setZero();
     B(z.axial[s].x, 2 + s) = z.axial[s].c;
     B(z.axial[s].y, 2 + s) = z.axial[s].s;
-  }
-  if (n > 0) {
-    B.col(0).normalize();
-    B.col(1).normalize();
   }
   z.basis = n > 0 ? orthonormal_columns(B) : B;
   return z;

@@ -15,6 +15,9 @@
 
 namespace phigamma {
 
+/// The two translations on a list of free dofs (indices into q): n x 2, orthonormal.
+Eigen::MatrixXd translation_modes(const Packing& p, const std::vector<int>& dofs);
+
 /// The known zero modes of the Hessian on a list of free dofs (positions into that list).
 struct GaugeModes {
   int pinned_x = -1, pinned_y = -1;  ///< x and y of one non-slider particle, held at zero

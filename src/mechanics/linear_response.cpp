@@ -57,13 +57,7 @@ LinearResponse linear_response(const Packing& p, const std::vector<Term>& all_te
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) H(a, b) = Hfull(dofs[a], dofs[b]);
   // Projector onto the complement of the two translations of the non-rattlers.
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 2);
-  for (int a = 0; a < n; ++a) {
-    const int c = dofs[a] % p.dof_per_particle();
-    if (c < 2) T(a, c) = 1.0;
-  }
-  T.col(0).normalize();
-  T.col(1).normalize();
+  const Eigen::MatrixXd T = translation_modes(p, dofs);
   const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - T * T.transpose();
   const Eigen::MatrixXd PHP = Pi * H * Pi;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (PHP + PHP.transpose()));

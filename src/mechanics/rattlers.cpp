@@ -109,13 +109,7 @@ FloppyParticles find_floppy_particles(const Packing& p, const std::vector<Term>&
     f.extra_zero_modes = 0;
     if (n == 0) break;
     // The translations over the non-rattlers, and Z: an orthonormal basis of the other zero modes.
-    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, 2);
-    for (int a = 0; a < n; ++a) {
-      const int c = dofs[a] % p.dof_per_particle();
-      if (c < 2) T(a, c) = 1.0;
-    }
-    T.col(0).normalize();
-    T.col(1).normalize();
+    const Eigen::MatrixXd T = translation_modes(p, dofs);
     const Eigen::MatrixXd Z = use_sparse(opt.linear_algebra, n)
                                   ? sparse_zero_modes(p, active, dofs, opt.zero_threshold)
                                   : dense_zero_modes(active, p.n_dof(), dofs, T, opt.zero_threshold);

@@ -16,16 +16,7 @@
 namespace phigamma {
 namespace {
 
-struct Case {
-  int N;
-  double R;
-  double P;
-  int seed;
-};
-
-std::string label(const ::testing::TestParamInfo<Case>& info) {
-  return test::case_label(info.param.N, info.param.R, info.param.P) + "_seed" + std::to_string(info.param.seed);
-}
+using Case = test::PackingCase;
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
@@ -127,13 +118,13 @@ TEST_P(SparseFollowCase, FollowedPressurePathEqualsDense) {
 INSTANTIATE_TEST_SUITE_P(Packings, SparsePathCase,
                          ::testing::Values(Case{16, 1.5, 1e-7, 3}, Case{16, 2.0, 1e-5, 1}, Case{16, 1.5, 1e-4, 2},
                                            Case{32, 1.0, 1e-4, 2}, Case{64, 1.0, 1e-3, 1}),
-                         label);
+                         [](const auto& info) { return test::case_label(info.param); });
 // Well-conditioned paths (their jump changes included). Near-singular ones agree only to
 // ~eps cond, and a jump's FIRE relaxation can amplify that (N = 32, R = 1.5, P = 1e-5, seed 1:
 // phi after a jump differs by 1e-10, G by 6e-6), so they are not compared here.
 INSTANTIATE_TEST_SUITE_P(Paths, SparseFollowCase,
                          ::testing::Values(Case{16, 2.0, 1e-5, 1}, Case{32, 1.0, 1e-4, 2}, Case{64, 1.0, 1e-3, 1}),
-                         label);
+                         [](const auto& info) { return test::case_label(info.param); });
 
 }  // namespace
 }  // namespace phigamma

@@ -70,12 +70,7 @@ Eigen::MatrixXd rhs(int n, int cols) {
   return b;
 }
 
-struct Case {
-  int N;
-  double R;
-  double P;
-  int seed;
-};
+using Case = test::PackingCase;
 
 class GaugedSparseCase : public ::testing::TestWithParam<Case> {};
 
@@ -230,10 +225,7 @@ TEST_P(GaugedSparseCase, NullSpaceOfAHessianWithRattlersHoldsTheirMotions) {
 INSTANTIATE_TEST_SUITE_P(Packings, GaugedSparseCase,
                          ::testing::Values(Case{16, 1.5, 1e-7, 3}, Case{16, 1.0, 1e-4, 1}, Case{16, 1.5, 1e-4, 2},
                                            Case{16, 2.0, 1e-6, 3}, Case{32, 1.0, 1e-4, 2}, Case{64, 1.0, 1e-3, 1}),
-                         [](const ::testing::TestParamInfo<Case>& info) {
-                           return test::case_label(info.param.N, info.param.R, info.param.P) + "_seed" +
-                                  std::to_string(info.param.seed);
-                         });
+                         [](const auto& info) { return test::case_label(info.param); });
 
 }  // namespace
 }  // namespace phigamma

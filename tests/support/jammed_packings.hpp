@@ -56,4 +56,15 @@ inline std::string case_label(int N, double R, double P) {
   return s;
 }
 
+/// One jammed packing of a parametrised test, jammed(N, R, P, seed), and its readable name.
+struct PackingCase {
+  int N;
+  double R;
+  double P;
+  int seed;
+};
+inline std::string case_label(const PackingCase& c) {
+  return case_label(c.N, c.R, c.P) + "_seed" + std::to_string(c.seed);
+}
+
 }  // namespace phigamma::test
