@@ -19,7 +19,7 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 namespace {
 
-/// The pinned, shifted matrix M[r, r] + penalty + shift I with r = all positions but the pinned.
+/// The positions of the pinned system: every dof but the two pinned ones.
 struct Reduction {
   std::vector<int> reduced;  // position in the reduced system, -1 if pinned
   int n_reduced = 0;
@@ -32,6 +32,7 @@ Reduction reduction(int n, int pin_x, int pin_y) {
   return r;
 }
 
+/// The pinned matrix M[r, r] + penalty sum e e^T (axial vectors) + shift I.
 SpMat reduced_matrix(const SpMat& M, const Reduction& red, const std::vector<GaugeModes::Axial>& axial,
                      double penalty, double shift) {
   std::vector<Eigen::Triplet<double>> trip;
