@@ -56,13 +56,6 @@ SpMat reduced_matrix(const SpMat& M, const Reduction& red, const std::vector<Gau
   return A;
 }
 
-double max_abs_diagonal(const SpMat& M) {
-  double d = 0;
-  for (int k = 0; k < M.outerSize(); ++k)
-    for (SpMat::InnerIterator it(M, k); it; ++it)
-      if (it.row() == it.col()) d = std::max(d, std::abs(it.value()));
-  return std::max(d, 1e-300);
-}
 
 }  // namespace
 
@@ -154,10 +147,11 @@ namespace {
 /// The k zero modes of M beyond the translations nearest zero, as exact eigenvectors: the axial
 /// vectors are zero modes only to the accuracy of the slider test (|M e| ~ 1e-8 |M| at P = 1e-7),
 /// and a penalty or projection along them would carry that error into every solve. Block
-/// shift-invert subspace iteration on the pinned M, started from the axial vectors.
-Eigen::MatrixXd refined_zero_modes(const SpMat& M, const Reduction& red, const GaugeModes& z, double scale) {
+/// shift-invert subspace iteration on the pinned M (A = reduced_matrix(M, red, {}, 0, 0)), started
+/// from the axial vectors.
+Eigen::MatrixXd refined_zero_modes(const SpMat& M, const SpMat& A, const Reduction& red, const GaugeModes& z,
+                                   double scale) {
   const int n = static_cast<int>(M.rows()), nr = red.n_reduced, k = static_cast<int>(z.axial.size());
-  const SpMat A = reduced_matrix(M, red, {}, 0.0, 0.0);
   Eigen::SimplicialLDLT<SpMat> F(reduced_matrix(M, red, {}, 0.0, 1e-10 * scale));
   const int block = std::min(nr, k + 4);
   Eigen::MatrixXd X(nr, block);
@@ -216,7 +210,9 @@ GaugedSparseMatrix::GaugedSparseMatrix(const SpMat& M, const GaugeModes& z, cons
   if (!m_ok) return;
   if (!z.axial.empty()) {
     const int ns = static_cast<int>(z.axial.size());
-    const Eigen::MatrixXd V = refined_zero_modes(M, red, z, c);
+    f.pinned = reduced_matrix(M, red, {}, 0.0, 0.0);
+    f.c = c;
+    const Eigen::MatrixXd V = refined_zero_modes(M, f.pinned, red, z, c);
     m_Z.resize(m_n, 2 + ns);
     m_Z.leftCols(2) = z.basis.leftCols(2);
     m_Z.rightCols(ns) = V;
@@ -228,8 +224,6 @@ GaugedSparseMatrix::GaugedSparseMatrix(const SpMat& M, const GaugeModes& z, cons
       f.U(red.reduced[z.axial[s].y], ns + s) = z.axial[s].s;
     }
     f.W = f.ldlt.solve(f.U);
-    f.pinned = reduced_matrix(M, red, {}, 0.0, 0.0);
-    f.c = c;
     Eigen::MatrixXd S = f.U.transpose() * f.W;
     S.diagonal().head(ns).array() += 1.0 / c;
     S.diagonal().tail(ns).array() -= 1.0 / c;

@@ -8,6 +8,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 
+#include "util/sparse_eigen.hpp"
+
 namespace phigamma {
 
 PseudoInverseSolve pseudo_inverse_solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& b,
@@ -53,11 +55,7 @@ Step pseudo_inverse_step(const SecondOrderEvaluation& e, const NewtonOptions& op
 Step newton_step(const SecondOrderEvaluation& e, const NewtonOptions& opt) {
   Step s;
   const int n = static_cast<int>(e.gradient.size());
-  double dmax = 0;
-  for (int k = 0; k < e.hessian.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(e.hessian, k); it; ++it)
-      if (it.row() == it.col()) dmax = std::max(dmax, std::abs(it.value()));
-  const double mu = opt.shift * std::max(dmax, 1e-300);
+  const double mu = opt.shift * max_abs_diagonal(e.hessian);
   if (n <= opt.dense_limit) {
     Eigen::MatrixXd A(e.hessian);
     A.diagonal().array() += mu;

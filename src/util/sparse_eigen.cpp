@@ -40,6 +40,14 @@ NegativeCurvature negative_curvature(const Eigen::SparseMatrix<double>& M, doubl
   return out;
 }
 
+double max_abs_diagonal(const Eigen::SparseMatrix<double>& M) {
+  double d = 0;
+  for (int k = 0; k < M.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(M, k); it; ++it)
+      if (it.row() == it.col()) d = std::max(d, std::abs(it.value()));
+  return std::max(d, 1e-300);
+}
+
 double largest_eigenvalue_magnitude(const Eigen::SparseMatrix<double>& M) {
   const int n = static_cast<int>(M.rows());
   if (n == 0) return 0;

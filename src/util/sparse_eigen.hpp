@@ -77,6 +77,9 @@ struct NegativeCurvature {
 };
 NegativeCurvature negative_curvature(const Eigen::SparseMatrix<double>& M, double shift);
 
+/// max |M_ii| (at least 1e-300): the scale of shifts and penalties.
+double max_abs_diagonal(const Eigen::SparseMatrix<double>& M);
+
 /// The largest |eigenvalue| of a symmetric sparse M to ~1e-6 (power iteration from a fixed start
 /// vector): the scale of relative eigenvalue thresholds.
 double largest_eigenvalue_magnitude(const Eigen::SparseMatrix<double>& M);
