@@ -124,6 +124,19 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
     res.jammed = fr.energy >= e_unjammed;
     if (!fr.converged) {
       res.message = "FIRE did not converge within " + std::to_string(fo.max_iterations) + " iterations";
+      // FIRE can crawl for millions of steps along a very soft valley (low pressure, elongated
+      // particles) short of the hand-over force; Newton from there may find the minimum it was
+      // crawling towards. Kept only if it ends on a minimum, below the energy FIRE reached.
+      if (!opt.use_newton || !res.jammed) return res;
+      Eigen::VectorXd q = p.q;
+      const NewtonResult nr = newton_minimize(hessian_objective(p, nl), q, opt.newton);
+      res.newton_iterations += nr.iterations;
+      if (!(nr.converged && nr.is_minimum && nr.energy <= fr.energy && nr.energy >= e_unjammed)) return res;
+      p.q = q;
+      res.converged = true;
+      res.message.clear();
+      res.energy = nr.energy;
+      res.max_force = nr.max_force;
       return res;
     }
     if (!res.jammed || !opt.use_newton) {
