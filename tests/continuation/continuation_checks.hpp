@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <optional>
 #include <tuple>
 #include <string>
@@ -279,18 +280,26 @@ constexpr double kTolBoundary = 1e-9;
 /// changes the shift of every term of a pair (A, B) by one integer offset o_B - o_A (MODEL.md 2;
 /// contact_network.hpp), so the raw shifts are found from the geometry, independently of how the
 /// gauge is fixed: for each pair, the offset that maps its canonical terms onto images of the pair
-/// that touch at `at` (r - sigma_AB < 1e-9 sigma_s). `ok` is false if some pair has no such offset.
+/// within kMatchSkin of touching at `at` (r - sigma_AB < 1e-6 sigma_s: images of one pair are a box
+/// length apart, so the match is unambiguous). `ok` is false if some pair has no such offset. How
+/// closely each term touches is for the caller to check (term_gap), at the precision the event
+/// location gives it: a term that closes at rate |dr/dtau| is kTolLocate |dr/dtau| from touching.
 struct RawNetwork {
   Network network;
   bool ok = true;
 };
+constexpr double kMatchSkin = 1e-6;
+
+/// r - sigma_AB of a term at p, in its automatic projection (< 0: overlapping).
+inline double term_gap(const Packing& p, const TermKey& key) {
+  const Term t = evaluate_term(p, key, Projection::automatic, 0, false);
+  return t.g.r - t.sigma;
+}
 
 inline RawNetwork raw_network(const Network& canonical, const Packing& at) {
   std::map<std::tuple<int, int, int>, std::vector<LatticeShift>> touching;
-  // A small skin: terms added at a point change sit at r = sigma up to round-off, on either side.
-  constexpr double skin = 1e-6;
-  for (const Term& t : candidate_terms(at, find_pair_images(at, skin, PairSearch::automatic), false, skin)) {
-    if (t.g.r - t.sigma < 1e-9) touching[{t.key.A, t.key.B, t.key.a}].push_back(t.key.shift);
+  for (const Term& t : candidate_terms(at, find_pair_images(at, kMatchSkin, PairSearch::automatic), false, kMatchSkin)) {
+    if (t.g.r - t.sigma < kMatchSkin) touching[{t.key.A, t.key.B, t.key.a}].push_back(t.key.shift);
   }
   // Offsets delta = o_B - o_A (for A < B; the term B>A of the same image carries -delta) per pair.
   std::map<std::pair<int, int>, std::vector<Eigen::Vector2i>> offsets;
@@ -368,6 +377,25 @@ inline std::optional<Packing> family_state_at(const FrozenNetwork& fam, const Pa
   return cur;
 }
 
+/// The state of the frozen family `fam` at tau_target, walked to from `from` (a state of the family)
+/// on its stable branch towards a fold at tau_fold: each step covers at most half the distance to
+/// the fold, so the predictor stays in the corrector's basin as the tangent diverges. nullopt if
+/// the corrector fails or the smallest eigenvalue does not stay positive.
+inline std::optional<Packing> walk_to_fold(const FrozenNetwork& fam, const Packing& from, PathKind kind, double P_t,
+                                           double tau_target, double tau_fold) {
+  Packing cur = from;
+  double tau = path_parameter(cur, kind);
+  const double dir = tau_target >= tau ? 1.0 : -1.0;
+  for (int k = 0; k < 200 && dir * (tau_target - tau) > 0; ++k) {
+    const double h = dir * std::min(dir * (tau_target - tau), 0.5 * std::abs(tau_fold - tau));
+    std::optional<Packing> p = family_state_at(fam, cur, kind, P_t, h);
+    if (!p || !(fam.stability(*p, kind, fam.evaluate(*p)) > 0)) return std::nullopt;
+    cur = std::move(*p);
+    tau = path_parameter(cur, kind);
+  }
+  return cur;
+}
+
 /// Groups of check_events (each a separate test, so that a failure names what fails).
 enum EventChecks : unsigned {
   check_balance = 1,         ///< fresh force balance before and after
@@ -383,6 +411,10 @@ struct EventStats {
   double max_dU_point = 0;     ///< max |dU| / U at point changes
   double max_dSigma_point = 0; ///< max |dSigma| / G_affine at point changes
   double min_dG_point = std::numeric_limits<double>::infinity();  ///< min |dG| / G_affine
+  /// Type changes whose contact the relaxed shear barely slides: G jumps by less than 1e-9 G_a,
+  /// explained by the sliding bound of check_events.
+  int slow_sliding = 0;
+  double max_slow_sliding_dG = 0;  ///< their max |dG| / G_affine
   double max_residual = 0;     ///< fresh max |dU/dq| at event states
   double max_jump_excess = -std::numeric_limits<double>::infinity();  ///< see check_events
   unsigned checks = check_balance | check_location | check_classification;  ///< applied
@@ -397,6 +429,10 @@ struct EventStats {
       std::printf(" | point: max boundary margin %.1e, max |dU|/U %.1e, max |dSigma|/G_a %.1e, min |dG|/G_a "
                   "%.1e | jump: max (change - bound)/U %.2e",
                   max_boundary, max_dU_point, max_dSigma_point, min_dG_point, max_jump_excess);
+      if (slow_sliding > 0) {
+        std::printf(" | %d type changes with slow sliding (max |dG|/G_a %.1e, explained)", slow_sliding,
+                    max_slow_sliding_dG);
+      }
     }
     if (checks & check_balance) std::printf(" | max fresh residual %.1e", max_residual);
     std::printf("\n");
@@ -443,6 +479,24 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
     const FloppyParticles floppy =
         find_floppy_particles(fb.first_state, frozen_terms(fb.first_state, net.terms, true));
     const FrozenNetwork fam(fb.first_state, net, floppy);
+    {
+      // Every term touches in the family's first state (r - sigma_AB < kTolBoundary), except the
+      // terms the event that began the family added: those are checked at that event, to what its
+      // location allows at the rate they closed with in the family before it (kTolLocate |rate|;
+      // a point change into a barely stable network can close a 3e-3 gap in 2e-8 of gamma).
+      std::set<TermKey> added_at_start;
+      if (fb.start_event >= 0) {
+        for (const TermState& s : raw_network(Network{r.events[fb.start_event].added}, fb.first_state).network.terms) {
+          added_at_start.insert(s.key);
+        }
+      }
+      for (const TermState& s : net.terms) {
+        if (added_at_start.count(s.key)) continue;
+        EXPECT_LT(term_gap(fb.first_state, s.key), kTolBoundary)
+            << where << ": term " << s.key.A << ">" << s.key.B << ":" << s.key.a
+            << " of the family's network does not touch in its first state (see the event that began the family)";
+      }
+    }
     const Packing& before = ev.before;
     const FrozenEvaluation e = fam.evaluate(before);
     ASSERT_NEAR(e.U, s_before.U, 1e-12 * s_before.U) << where << ": the rebuilt family is not the old one";
@@ -572,7 +626,22 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
         // Near a fold the family's tangent diverges and a walk back from the event may land on
         // another branch: reach tau - W by following the family again from its first state.
         const PathResult again = follow_path(fb.first_state, path_options(kind, P_t, ev.tau - dir * back, {}, SampleDetail::basic));
-        if (again.completed && again.families.back().signature == fb.signature) lo = again.final_state;
+        if (again.completed && again.families.back().signature == fb.signature) {
+          lo = again.final_state;
+        } else {
+          // The re-follow left the family before the fold: a rattler's position in its cage
+          // depends on the steps that pushed it, so the re-follow can find it caged where the
+          // original path did not (the original's state at the fold is force balanced afresh
+          // above). The family itself does not depend on its rattlers: walk its frozen network
+          // from the last state of it the re-follow reached, towards the fold.
+          Packing from = fb.first_state;
+          for (std::size_t f = 0; f < again.families.size(); ++f) {
+            if (again.families[f].signature != fb.signature) continue;
+            const int end = again.families[f].end_event;
+            from = end >= 0 ? again.events[end].before : again.final_state;
+          }
+          lo = walk_to_fold(fam, from, kind, P_t, ev.tau - dir * back, ev.tau);
+        }
       } else {
         lo = family_state_at(fam, before, kind, P_t, -dir * back);
       }
@@ -613,10 +682,36 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       const double dU = std::abs(ev.dU) / e.U, dS = std::abs(ev.dSigma) / Ga, dG = std::abs(ev.dG) / Ga;
       local.max_dU_point = std::max(local.max_dU_point, dU);
       local.max_dSigma_point = std::max(local.max_dSigma_point, dS);
-      local.min_dG_point = std::min(local.min_dG_point, dG);
       EXPECT_LT(dU, 1e-10) << where << ": dU " << ev.dU << " U " << e.U;
       EXPECT_LT(dS, 1e-10) << where << ": dSigma " << ev.dSigma << " G_affine " << Ga;
-      EXPECT_GT(dG, 1e-9) << where << ": dG " << ev.dG << " G_affine " << Ga;
+      if (dG > 1e-9 || ev.kind != EventKind::type_change) {
+        local.min_dG_point = std::min(local.min_dG_point, dG);
+        EXPECT_GT(dG, 1e-9) << where << ": dG " << ev.dG << " G_affine " << Ga;
+      } else {
+        // A type change moves only the curvature of its term's distance along the segment: the
+        // Hessian changes by a rank-one |V'| / r grad s* grad s*^T, so (Sherman-Morrison on the
+        // Schur complement) |dG| ~ |V'| / r (ds*/dgamma)^2 / A with ds*/dgamma the sliding of
+        // the contact point under the relaxed shear at fixed phi. Where the relaxed shear barely
+        // slides it (one N = 16, R = 2 pair of parallel rods: ds*/dgamma ~ 1e-4 against ~2
+        // elsewhere), G jumps by ~1e-14 G_affine. Such a change passes if that bound, from a
+        // central difference of s* on the old family, explains the small dG.
+        double bound = 0;
+        const double h = 1e-7;
+        const std::optional<Packing> m = family_state_at(fam, before, PathKind::phi, P_t, -h);
+        const std::optional<Packing> p = family_state_at(fam, before, PathKind::phi, P_t, +h);
+        ASSERT_TRUE(m && p) << where << ": no fixed-phi states of the old family around the event";
+        for (const TermState& s : raw_network(Network{ev.retyped}, before).network.terms) {
+          const Term t = evaluate_term(before, s.key, Projection::automatic, 0, false);
+          const double ds = (evaluate_term(*p, s.key, Projection::automatic, 0, false).g.s_star -
+                             evaluate_term(*m, s.key, Projection::automatic, 0, false).g.s_star) / (2 * h);
+          bound += std::abs(t.dV) / t.g.r * ds * ds / (before.box.L * before.box.L);
+        }
+        ++local.slow_sliding;
+        local.max_slow_sliding_dG = std::max(local.max_slow_sliding_dG, dG);
+        EXPECT_LT(bound, 1e-8 * Ga) << where << ": dG " << ev.dG << " G_affine " << Ga << ", sliding bound " << bound;
+        EXPECT_LT(std::abs(ev.dG), 3 * bound + 1e-13 * Ga)
+            << where << ": dG " << ev.dG << " exceeds the sliding bound " << bound;
+      }
     } else {
       ++local.jump;
       if (ev.kind == EventKind::instability) ++local.instability;
@@ -645,6 +740,8 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
   st.max_dU_point = std::max(st.max_dU_point, local.max_dU_point);
   st.max_dSigma_point = std::max(st.max_dSigma_point, local.max_dSigma_point);
   st.min_dG_point = std::min(st.min_dG_point, local.min_dG_point);
+  st.slow_sliding += local.slow_sliding;
+  st.max_slow_sliding_dG = std::max(st.max_slow_sliding_dG, local.max_slow_sliding_dG);
   st.max_residual = std::max(st.max_residual, local.max_residual);
   st.max_jump_excess = std::max(st.max_jump_excess, local.max_jump_excess);
 }
