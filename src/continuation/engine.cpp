@@ -123,11 +123,20 @@ class Engine {
   Point light_point(Packing p, double tau) {
     Point pt;
     pt.tau = tau;
-    pt.e = m_fam->evaluate(p);
+    pt.e = evaluation(p);
     pt.p = std::move(p);
     return pt;
   }
-  void set_family(const FrozenNetwork& fam) { m_fam.emplace(fam); }
+  void set_family(const FrozenNetwork& fam) {
+    m_fam.emplace(fam);
+    m_last_solve.valid = false;
+  }
+  /// m_fam->evaluate(p), taken from the corrector if p is the state correct_at() returned last.
+  FrozenEvaluation evaluation(const Packing& p) const {
+    const LastSolve& l = m_last_solve;
+    if (l.valid && p.box.L == l.box.L && p.box.gamma == l.box.gamma && p.q == l.q) return l.e;
+    return m_fam->evaluate(p);
+  }
   FrozenNetwork family_of(const Packing& p) const {
     return FrozenNetwork::of_state(p, FrozenNetwork::kForceFreeOverlap, m_opt.linear_algebra);
   }
@@ -189,6 +198,14 @@ class Engine {
   std::vector<std::pair<double, Packing>> m_family_states;  // accepted states of the current family
   double m_prev_lambda = std::numeric_limits<double>::quiet_NaN();  // lambda_min one step back
   double m_prev_tau = 0;
+  /// The last state correct_at() returned, with the evaluation the corrector ended on (identical
+  /// to m_fam->evaluate of it): most corrected states are evaluated next.
+  struct LastSolve {
+    bool valid = false;
+    Eigen::VectorXd q;
+    Box box;
+    FrozenEvaluation e;
+  } m_last_solve;
 };
 
 std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* correction) {
@@ -204,9 +221,13 @@ std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correct
     p.box.gamma = tau;
   }
   const Eigen::VectorXd predicted = p.q;
-  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
+  m_last_solve.valid = false;
+  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target, &m_last_solve.e);
   m_res.corrector_iterations += c.iterations;
   if (!c.converged) return std::nullopt;
+  m_last_solve.valid = true;
+  m_last_solve.q = p.q;
+  m_last_solve.box = p.box;
   if (correction) *correction = (p.q - predicted).cwiseAbs().maxCoeff();
   return p;
 }
@@ -300,7 +321,7 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
 Point Engine::make_point(Packing p) {
   Point pt;
   pt.tau = path_parameter(p, m_opt.kind);
-  pt.e = m_fam->evaluate(p);
+  pt.e = evaluation(p);
   pt.t = m_fam->tangent(p, m_opt.kind, pt.e);
   pt.tests = test_functions(p, *m_fam, pt.e, pt.t);
   pt.p = std::move(p);
@@ -1011,7 +1032,7 @@ PathResult Engine::run(const Packing& start) {
         const double m = lo + (Pt - Plo) * (hi - lo) / (Phi - Plo);
         hit = solve_at(a, m);
         if (!hit) break;
-        const double Pm = m_fam->evaluate(*hit).P;
+        const double Pm = evaluation(*hit).P;
         if (std::abs(Pm - Pt) <= 1e-12 * Pt) break;
         if ((Pm - Pt) * (Plo - Pt) > 0) {
           lo = m;

@@ -63,6 +63,7 @@ FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles
   m_sparse = n > 0 && use_sparse(la, n, m_floppy.extra_zero_modes);
   if (m_sparse) m_gauge = gauge_modes(p, m_dofs, m_floppy);
   m_translations = translation_modes(p, m_dofs);
+  m_all_dofs = n == p.n_dof();  // non_rattler_dofs is sorted: then it is 0 .. n_dof - 1
 }
 
 FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap, LinearAlgebra la) {
@@ -79,29 +80,57 @@ FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap, Line
 
 FrozenEvaluation FrozenNetwork::evaluate(const Packing& p) const {
   FrozenEvaluation e;
-  e.terms = frozen_terms(p, m_network.terms, true);
+  evaluate(p, true, e);
+  return e;
+}
+
+void FrozenNetwork::evaluate(const Packing& p, bool with_affine, FrozenEvaluation& e) const {
+  frozen_terms(p, m_network.terms, true, e.terms);
   e.U = energy(e.terms);
   e.P = pressure(e.terms, p.box);
   e.Sigma = shear_stress(e.terms, p.box);
   const int n = static_cast<int>(m_dofs.size());
-  const Eigen::VectorXd g = gradient(e.terms, p.n_dof());
-  e.affine = affine_derivatives(e.terms, p.n_dof());
-  e.g.resize(n);
-  e.Xi.resize(n, 2);
-  for (int a = 0; a < n; ++a) {
-    e.g[a] = g[m_dofs[a]];
-    e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
-    e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+  // Without rattlers the free dofs are all of q, in order: assembled in place.
+  if (m_all_dofs) {
+    gradient(e.terms, p.n_dof(), e.g);
+  } else {
+    const Eigen::VectorXd g = gradient(e.terms, p.n_dof());
+    e.g.resize(n);
+    for (int a = 0; a < n; ++a) e.g[a] = g[m_dofs[a]];
+  }
+  e.has_affine = with_affine;
+  if (with_affine) {
+    affine_derivatives(e.terms, p.n_dof(), e.affine);
+    e.Xi.resize(n, 2);
+    for (int a = 0; a < n; ++a) {
+      e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
+      e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+    }
   }
   if (m_sparse) {
     e.Hs = restrict_to(hessian_sparse(e.terms, p.n_dof()), m_dofs);
-    return e;
+    return;
+  }
+  if (m_all_dofs) {
+    hessian_dense(e.terms, p.n_dof(), HessianPart::full, e.H);
+    return;
   }
   const Eigen::MatrixXd H = hessian_dense(e.terms, p.n_dof());
   e.H.resize(n, n);
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) e.H(a, b) = H(m_dofs[a], m_dofs[b]);
-  return e;
+}
+
+void FrozenNetwork::complete(const Packing& p, FrozenEvaluation& e) const {
+  if (e.has_affine) return;
+  const int n = static_cast<int>(m_dofs.size());
+  affine_derivatives(e.terms, p.n_dof(), e.affine);
+  e.Xi.resize(n, 2);
+  for (int a = 0; a < n; ++a) {
+    e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
+    e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+  }
+  e.has_affine = true;
 }
 
 Eigen::VectorXd FrozenNetwork::without_translations(const Eigen::VectorXd& v) const {
@@ -138,7 +167,7 @@ double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEva
   return gauged_solve(K, zero, 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes)).min_eigenvalue;
 }
 
-CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target) const {
+CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end) const {
   CorrectorResult res;
   const int n = static_cast<int>(m_dofs.size());
   const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
@@ -147,7 +176,11 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     const double r = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
     return kind == PathKind::pressure ? std::max(r, std::abs(e.P - P_target) * s.box.L) : r;
   };
-  FrozenEvaluation e = evaluate(p);
+  // The iterations need the affine derivatives only for the scaling unknown of pressure paths.
+  const bool with_affine = kind == PathKind::pressure;
+  FrozenEvaluation local;
+  FrozenEvaluation& e = at_end != nullptr ? *at_end : local;
+  evaluate(p, with_affine, e);
   double m = merit(e, p);
   double best = m;
   int stalled = 0;
@@ -162,8 +195,9 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   }
   // The best iterate is kept: next to a fold K is nearly singular, and a Newton step from a state
   // already at the round-off floor can throw it far off.
-  Packing best_state = p;
-  FrozenEvaluation best_e = e;
+  // (Only q and the box change here; the evaluation of the best state is redone if it is restored.)
+  Eigen::VectorXd best_q = p.q;
+  Box best_box = p.box;
   double best_merit = m;
   for (int it = 0; it < 40; ++it) {
     res.iterations = it;
@@ -197,19 +231,21 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     // convergence sets in (a backtracking search was tried and crawls there instead).
     for (int a = 0; a < n; ++a) p.q[m_dofs[a]] += x(a, 0);
     if (kind == PathKind::pressure) apply_scaling(p, std::exp(std::clamp(x(n, 0), -0.01, 0.01)));
-    e = evaluate(p);
+    evaluate(p, with_affine, e);
     m = merit(e, p);
     if (!std::isfinite(m)) break;
     if (m < best_merit) {
       best_merit = m;
-      best_state = p;
-      best_e = e;
+      best_q = p.q;
+      best_box = p.box;
     }
   }
   if (!(m <= best_merit)) {
-    p = std::move(best_state);
-    e = std::move(best_e);
+    p.q = best_q;
+    p.box = best_box;
+    evaluate(p, with_affine, e);
   }
+  if (at_end != nullptr) complete(p, e);
   res.residual = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
   if (kind == PathKind::pressure) res.pressure_error = std::abs(e.P - P_target) / P_target;
   // P carries an absolute round-off of ~1e-16 sigma_s in each overlap (r is ~1, the overlap ~P):

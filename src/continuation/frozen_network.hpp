@@ -28,6 +28,7 @@ struct FrozenEvaluation {
   Eigen::SparseMatrix<double> Hs;  ///< the same, sparse path (empty on the dense one)
   AffineDerivatives affine;  ///< on all of q
   Eigen::MatrixXd Xi;        ///< n_free x 2 (shear, scaling)
+  bool has_affine = false;   ///< affine and Xi are filled (always, except inside the corrector)
 };
 
 /// d(state)/d(tau) along a path: non-affine velocity on all of q (zero on rattlers), the rate of
@@ -69,8 +70,9 @@ class FrozenNetwork {
 
   FrozenEvaluation evaluate(const Packing& p) const;
   /// Newton on the frozen energy at the box of p (gamma and phi paths), or on (q, ln lambda) with
-  /// P = P_t (pressure paths, the symmetric enthalpy Hessian). Updates p.
-  CorrectorResult correct(Packing& p, PathKind kind, double P_target) const;
+  /// P = P_t (pressure paths, the symmetric enthalpy Hessian). Updates p; `at_end` (if given)
+  /// receives evaluate(p) of the final state, which the corrector has computed anyway.
+  CorrectorResult correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end = nullptr) const;
   /// Tangent d/dtau (tau = gamma for pressure and phi paths, phi for gamma paths).
   Tangent tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
   /// Move p by dtau along the tangent (affine map plus non-affine displacement).
@@ -80,6 +82,10 @@ class FrozenNetwork {
   double stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
 
  private:
+  /// evaluate(p) into e, reusing its storage; the affine derivatives only if `with_affine`.
+  void evaluate(const Packing& p, bool with_affine, FrozenEvaluation& e) const;
+  /// Add the affine derivatives to an evaluation made without them.
+  void complete(const Packing& p, FrozenEvaluation& e) const;
   Eigen::MatrixXd stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
                                    double P_target) const;
   Eigen::VectorXd without_translations(const Eigen::VectorXd& v) const;
@@ -91,6 +97,7 @@ class FrozenNetwork {
   std::vector<int> m_dofs;
   Eigen::MatrixXd m_translations;  ///< n_free x 2, orthonormal
   bool m_sparse = false;
+  bool m_all_dofs = false;  ///< m_dofs is all of q (no rattlers)
   GaugeModes m_gauge;  ///< sparse path only
 };
 

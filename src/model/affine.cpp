@@ -76,8 +76,15 @@ TermPathDerivatives term_path_derivatives(const Term& t) {
 
 AffineDerivatives affine_derivatives(const std::vector<Term>& terms, int n_dof) {
   AffineDerivatives out;
-  out.Xi[0] = Eigen::VectorXd::Zero(n_dof);
-  out.Xi[1] = Eigen::VectorXd::Zero(n_dof);
+  affine_derivatives(terms, n_dof, out);
+  return out;
+}
+
+void affine_derivatives(const std::vector<Term>& terms, int n_dof, AffineDerivatives& out) {
+  out.dU.setZero();
+  out.d2U.setZero();
+  out.Xi[0].setZero(n_dof);
+  out.Xi[1].setZero(n_dof);
   for (const Term& t : terms) {
     const TermPathDerivatives r = term_path_derivatives(t);
     out.dU += t.dV * r.r1;
@@ -88,7 +95,6 @@ AffineDerivatives affine_derivatives(const std::vector<Term>& terms, int n_dof) 
       scatter_add(t, xi, out.Xi[mu]);
     }
   }
-  return out;
 }
 
 }  // namespace phigamma

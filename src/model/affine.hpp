@@ -36,6 +36,8 @@ struct AffineDerivatives {
 
 /// Terms must carry Hessians if want_xi or second derivatives are needed (always requested here).
 AffineDerivatives affine_derivatives(const std::vector<Term>& terms, int n_dof);
+/// The same into `out` (the Xi vectors are reused: no allocation when they have length n_dof).
+void affine_derivatives(const std::vector<Term>& terms, int n_dof, AffineDerivatives& out);
 
 /// Per-term path derivatives r_mu and r_mu_nu (exposed for tests and event prediction).
 struct TermPathDerivatives {

@@ -27,9 +27,14 @@ double energy(const std::vector<Term>& terms) {
 }
 
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof) {
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n_dof);
-  for (const Term& t : terms) scatter_add(t, t.dV * t.g.grad, g);
+  Eigen::VectorXd g;
+  gradient(terms, n_dof, g);
   return g;
+}
+
+void gradient(const std::vector<Term>& terms, int n_dof, Eigen::VectorXd& g) {
+  g.setZero(n_dof);
+  for (const Term& t : terms) scatter_add(t, t.dV * t.g.grad, g);
 }
 
 namespace {
@@ -63,14 +68,19 @@ void assemble(const std::vector<Term>& terms, HessianPart part, Add&& add) {
 }  // namespace
 
 Eigen::MatrixXd hessian_dense(const std::vector<Term>& terms, int n_dof, HessianPart part) {
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n_dof, n_dof);
+  Eigen::MatrixXd H;
+  hessian_dense(terms, n_dof, part, H);
+  return H;
+}
+
+void hessian_dense(const std::vector<Term>& terms, int n_dof, HessianPart part, Eigen::MatrixXd& H) {
+  H.setZero(n_dof, n_dof);
   assemble(terms, part, [&](int i, int j, double v) { H(i, j) += v; });
   // Accumulation order differs between (i,j) and (j,i) where a term touches one particle twice
   // (self images); averaging makes H exactly symmetric.
   for (int i = 0; i < n_dof; ++i) {
     for (int j = i + 1; j < n_dof; ++j) H(i, j) = H(j, i) = 0.5 * (H(i, j) + H(j, i));
   }
-  return H;
 }
 
 Eigen::SparseMatrix<double> hessian_sparse(const std::vector<Term>& terms, int n_dof,

@@ -14,6 +14,8 @@ namespace phigamma {
 double energy(const std::vector<Term>& terms);
 /// dU/dq (length n_dof): minus the forces and torques.
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof);
+/// The same into g (resized to n_dof; no allocation when it already has that size).
+void gradient(const std::vector<Term>& terms, int n_dof, Eigen::VectorXd& g);
 
 /// Which part of the Hessian to assemble (MODEL.md section 9): H = H_s + H_p with the stiffness
 /// matrix H_s = sum V'' grad r grad r^T and the stress matrix H_p = sum V' Hess r.
@@ -22,6 +24,8 @@ enum class HessianPart { full, stiffness, stress };
 /// d2U/dq2, dense (terms must have been evaluated with their Hessians).
 Eigen::MatrixXd hessian_dense(const std::vector<Term>& terms, int n_dof,
                               HessianPart part = HessianPart::full);
+/// The same into H (resized to n_dof x n_dof; no allocation when it already has that size).
+void hessian_dense(const std::vector<Term>& terms, int n_dof, HessianPart part, Eigen::MatrixXd& H);
 /// d2U/dq2 as a sparse matrix (both triangles).
 Eigen::SparseMatrix<double> hessian_sparse(const std::vector<Term>& terms, int n_dof,
                                            HessianPart part = HessianPart::full);

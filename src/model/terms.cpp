@@ -102,14 +102,17 @@ std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& p
 
 std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian) {
   std::vector<Term> out;
-  out.reserve(network.size());
-  const auto axes = particle_axes(p);
-  for (const TermState& s : network) {
-    out.push_back(evaluate_term(p, axes, s.key,
-                                s.interior ? Projection::interior : Projection::clamped, s.end,
-                                hessian));
-  }
+  frozen_terms(p, network, hessian, out);
   return out;
+}
+
+void frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian, std::vector<Term>& out) {
+  out.resize(network.size());
+  const auto axes = particle_axes(p);
+  for (std::size_t k = 0; k < network.size(); ++k) {
+    const TermState& s = network[k];
+    out[k] = evaluate_term(p, axes, s.key, s.interior ? Projection::interior : Projection::clamped, s.end, hessian);
+  }
 }
 
 }  // namespace phigamma

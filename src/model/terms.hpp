@@ -60,6 +60,8 @@ std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& p
 /// The terms of a frozen network, each held in its projection state and continued past r = sigma
 /// with the extended spring: a smooth energy that equals the true one while the network is valid.
 std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian);
+/// The same into `out` (its storage is reused: no allocation once it has held as many terms).
+void frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian, std::vector<Term>& out);
 /// Evaluate one term of p in a given projection mode (automatic, or frozen as in `state`).
 Term evaluate_term(const Packing& p, const TermKey& key, Projection mode, int end, bool hessian);
 /// The same with the unit axes of all particles precomputed (axes[i] = u_i).
