@@ -7,10 +7,11 @@
 namespace phigamma {
 
 GradientObjective gradient_objective(const Packing& p, NeighbourList& nl) {
-  return [work = p, &nl](const Eigen::VectorXd& q, Eigen::VectorXd& grad) mutable {
+  // The terms' storage is kept between calls: FIRE calls this at every step.
+  return [work = p, &nl, terms = std::vector<Term>()](const Eigen::VectorXd& q, Eigen::VectorXd& grad) mutable {
     work.q = q;
-    const auto terms = active_terms(work, nl.pairs(work), false);
-    grad = gradient(terms, work.n_dof());
+    active_terms(work, nl.pairs(work), false, terms);
+    gradient(terms, work.n_dof(), grad);
     return energy(terms);
   };
 }

@@ -76,11 +76,13 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     }
     work.box.L = ref.box.L * lam;
   };
+  std::vector<Term> fire_terms;  // storage kept between the calls of FIRE
+  Eigen::VectorXd gq;
   GradientObjective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     place(x);
     const double lam = std::exp(x[n]);
-    const auto terms = active_terms(work, nl.pairs(work), false);
-    const Eigen::VectorXd gq = gradient(terms, n);
+    active_terms(work, nl.pairs(work), false, fire_terms);
+    gradient(fire_terms, n, gq);
     g.resize(n + 1);
     g.head(n) = gq;
     for (int i = 0; i < work.N(); ++i) {
@@ -89,9 +91,9 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     }
     // dH/ds = dU/dln lambda (affine) + 2 P_t A = sum V' n.d + 2 P_t A.
     double dU = 0;
-    for (const Term& t : terms) dU += t.dV * t.g.n.dot(t.d);
+    for (const Term& t : fire_terms) dU += t.dV * t.g.n.dot(t.d);
     g[n] = dU + 2.0 * P_t * work.box.area();
-    return energy(terms) + P_t * work.box.area();
+    return energy(fire_terms) + P_t * work.box.area();
   };
   Eigen::VectorXd x(n + 1);
   x.head(n) = ref.q;

@@ -90,6 +90,12 @@ std::vector<Term> candidate_terms(const Packing& p, const std::vector<PairImage>
 
 std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian) {
   std::vector<Term> out;
+  active_terms(p, pairs, hessian, out);
+  return out;
+}
+
+void active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian, std::vector<Term>& out) {
+  out.clear();
   const auto axes = particle_axes(p);
   for_each_term_key(p, pairs, 0.0, [&](const TermKey& k, const Eigen::Vector2d& d) {
     if (!is_touching(p, axes, k, d)) return;
@@ -97,7 +103,6 @@ std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& p
     // The full evaluation decides (same arithmetic up to round-off at r = sigma exactly).
     if (SpringLaw::is_active(t.g.r, t.sigma)) out.push_back(std::move(t));
   });
-  return out;
 }
 
 std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian) {

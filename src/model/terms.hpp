@@ -57,6 +57,8 @@ std::vector<Term> candidate_terms(const Packing& p, const std::vector<PairImage>
                                   bool hessian, double skin = 0.0);
 /// The active terms (r < sigma_AB) of the candidate pair images: the true energy is their sum.
 std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian);
+/// The same into `out` (its storage is reused: minimisers call this at every step).
+void active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian, std::vector<Term>& out);
 /// The terms of a frozen network, each held in its projection state and continued past r = sigma
 /// with the extended spring: a smooth energy that equals the true one while the network is valid.
 std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian);
