@@ -123,11 +123,20 @@ class Engine {
   Point light_point(Packing p, double tau) {
     Point pt;
     pt.tau = tau;
-    pt.e = m_fam->evaluate(p);
+    pt.e = evaluation(p);
     pt.p = std::move(p);
     return pt;
   }
-  void set_family(const FrozenNetwork& fam) { m_fam.emplace(fam); }
+  void set_family(const FrozenNetwork& fam) {
+    m_fam.emplace(fam);
+    m_last_solve.valid = false;
+  }
+  /// m_fam->evaluate(p), taken from the corrector if p is the state correct_at() returned last.
+  FrozenEvaluation evaluation(const Packing& p) const {
+    const LastSolve& l = m_last_solve;
+    if (l.valid && p.box.L == l.box.L && p.box.gamma == l.box.gamma && p.q == l.q) return l.e;
+    return m_fam->evaluate(p);
+  }
   FrozenNetwork family_of(const Packing& p) const {
     return FrozenNetwork::of_state(p, FrozenNetwork::kForceFreeOverlap, m_opt.linear_algebra);
   }
@@ -189,6 +198,14 @@ class Engine {
   std::vector<std::pair<double, Packing>> m_family_states;  // accepted states of the current family
   double m_prev_lambda = std::numeric_limits<double>::quiet_NaN();  // lambda_min one step back
   double m_prev_tau = 0;
+  /// The last state correct_at() returned, with the evaluation the corrector ended on (identical
+  /// to m_fam->evaluate of it): most corrected states are evaluated next.
+  struct LastSolve {
+    bool valid = false;
+    Eigen::VectorXd q;
+    Box box;
+    FrozenEvaluation e;
+  } m_last_solve;
 };
 
 std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* correction) {
@@ -204,9 +221,13 @@ std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correct
     p.box.gamma = tau;
   }
   const Eigen::VectorXd predicted = p.q;
-  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target);
+  m_last_solve.valid = false;
+  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target, &m_last_solve.e);
   m_res.corrector_iterations += c.iterations;
   if (!c.converged) return std::nullopt;
+  m_last_solve.valid = true;
+  m_last_solve.q = p.q;
+  m_last_solve.box = p.box;
   if (correction) *correction = (p.q - predicted).cwiseAbs().maxCoeff();
   return p;
 }
@@ -300,7 +321,7 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
 Point Engine::make_point(Packing p) {
   Point pt;
   pt.tau = path_parameter(p, m_opt.kind);
-  pt.e = m_fam->evaluate(p);
+  pt.e = evaluation(p);
   pt.t = m_fam->tangent(p, m_opt.kind, pt.e);
   pt.tests = test_functions(p, *m_fam, pt.e, pt.t);
   pt.p = std::move(p);
@@ -456,26 +477,34 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, doubl
   // singular point (all contacts opening at unjamming, a fold) a predictor from the far base
   // leaves the corrector's basin and a failure there would pass for the end of the family.
   Point near = base;
+  // Each parameter is solved once: Brent re-evaluates the ends of its bracket, and the stages
+  // below re-evaluate its result (a second solve there, from a nearer state, gave the same state
+  // to round-off at the cost of a corrector run, a tangent and the test functions).
+  std::map<double, double> values;
   auto value = [&](double tau) {
+    if (const auto it = values.find(tau); it != values.end()) return it->second;
+    double v = std::numeric_limits<double>::infinity();
     std::optional<Packing> p = solve_at(near, tau);
     if (!p) {  // no converged state of the family: beyond its end
       failed.push_back(tau);
-      return -1.0;
-    }
-    solved[tau] = *p;
-    Point pt = make_point(std::move(*p));
-    pt.tau = tau;
-    for (const TestFunction& g : pt.tests) {
-      if (key_of(g) != key) continue;
-      const double v = g.value;
-      if (g.has_rate) rates[tau] = g.rate;
-      if (v > 0) {
-        positive.push_back(tau);
-        if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
+      v = -1.0;
+    } else {
+      solved[tau] = *p;
+      Point pt = make_point(std::move(*p));
+      pt.tau = tau;
+      for (const TestFunction& g : pt.tests) {
+        if (key_of(g) != key) continue;
+        v = g.value;
+        if (g.has_rate) rates[tau] = g.rate;
+        if (v > 0) {
+          positive.push_back(tau);
+          if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
+        }
+        break;
       }
-      return v;
     }
-    return std::numeric_limits<double>::infinity();
+    values[tau] = v;
+    return v;
   };
   // Crossings are detected at -eps, so that a term at its boundary within round-off counts on the
   // valid side. Stage 1 brackets the root of value + eps, which is a sign change on the step even
@@ -1011,7 +1040,7 @@ PathResult Engine::run(const Packing& start) {
         const double m = lo + (Pt - Plo) * (hi - lo) / (Phi - Plo);
         hit = solve_at(a, m);
         if (!hit) break;
-        const double Pm = m_fam->evaluate(*hit).P;
+        const double Pm = evaluation(*hit).P;
         if (std::abs(Pm - Pt) <= 1e-12 * Pt) break;
         if ((Pm - Pt) * (Plo - Pt) > 0) {
           lo = m;

@@ -56,6 +56,46 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
   return x - Z * (Z.transpose() * x);
 }
 
+double gauged_min_eigenvalue(const Eigen::MatrixXd& M, int n_zero) {
+  if (M.rows() == 0) return -std::numeric_limits<double>::infinity();
+  // The same eigenvalues as gauged_solve's decomposition (eigenvectors do not change them).
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd& lam = es.eigenvalues();
+  const int n = static_cast<int>(lam.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int c) { return std::abs(lam[a]) < std::abs(lam[c]); });
+  double out = std::numeric_limits<double>::infinity();
+  for (int k = std::min(n_zero, n); k < n; ++k) out = std::min(out, lam[order[k]]);
+  return out;
+}
+
+namespace {
+
+/// Pi H Pi with Pi = I - T T^T (T: orthonormal columns), as H - T W^T - W T^T + T (T^T W) T^T
+/// with W = H T: matrix-vector products only (two dense n x n products cost more at small n).
+/// H is symmetric; the result is made exactly symmetric.
+Eigen::MatrixXd projected(const Eigen::MatrixXd& H, const Eigen::MatrixXd& T) {
+  const int n = static_cast<int>(H.rows()), k = static_cast<int>(T.cols());
+  Eigen::MatrixXd W(n, k);
+  for (int j = 0; j < k; ++j) W.col(j).noalias() = H * T.col(j);
+  const Eigen::MatrixXd S = T.transpose() * W;
+  Eigen::MatrixXd out(n, n);
+  for (int b = 0; b < n; ++b) {
+    for (int a = b; a < n; ++a) {
+      double v = H(a, b);
+      for (int i = 0; i < k; ++i) {
+        v -= T(a, i) * W(b, i) + W(a, i) * T(b, i);
+        for (int j = 0; j < k; ++j) v += T(a, i) * S(i, j) * T(b, j);
+      }
+      out(a, b) = out(b, a) = v;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy, LinearAlgebra la)
     : m_network(std::move(backbone)), m_floppy(std::move(floppy)) {
   m_dofs = non_rattler_dofs(p, m_floppy);
@@ -63,6 +103,7 @@ FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles
   m_sparse = n > 0 && use_sparse(la, n, m_floppy.extra_zero_modes);
   if (m_sparse) m_gauge = gauge_modes(p, m_dofs, m_floppy);
   m_translations = translation_modes(p, m_dofs);
+  m_all_dofs = n == p.n_dof();  // non_rattler_dofs is sorted: then it is 0 .. n_dof - 1
 }
 
 FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap, LinearAlgebra la) {
@@ -79,44 +120,74 @@ FrozenNetwork FrozenNetwork::of_state(const Packing& p, double min_overlap, Line
 
 FrozenEvaluation FrozenNetwork::evaluate(const Packing& p) const {
   FrozenEvaluation e;
-  e.terms = frozen_terms(p, m_network.terms, true);
+  evaluate(p, true, e);
+  return e;
+}
+
+void FrozenNetwork::evaluate(const Packing& p, bool with_affine, FrozenEvaluation& e) const {
+  frozen_terms(p, m_network.terms, true, e.terms);
   e.U = energy(e.terms);
   e.P = pressure(e.terms, p.box);
   e.Sigma = shear_stress(e.terms, p.box);
   const int n = static_cast<int>(m_dofs.size());
-  const Eigen::VectorXd g = gradient(e.terms, p.n_dof());
-  e.affine = affine_derivatives(e.terms, p.n_dof());
-  e.g.resize(n);
-  e.Xi.resize(n, 2);
-  for (int a = 0; a < n; ++a) {
-    e.g[a] = g[m_dofs[a]];
-    e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
-    e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+  // Without rattlers the free dofs are all of q, in order: assembled in place.
+  if (m_all_dofs) {
+    gradient(e.terms, p.n_dof(), e.g);
+  } else {
+    const Eigen::VectorXd g = gradient(e.terms, p.n_dof());
+    e.g.resize(n);
+    for (int a = 0; a < n; ++a) e.g[a] = g[m_dofs[a]];
+  }
+  e.has_affine = with_affine;
+  if (with_affine) {
+    affine_derivatives(e.terms, p.n_dof(), e.affine);
+    e.Xi.resize(n, 2);
+    for (int a = 0; a < n; ++a) {
+      e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
+      e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+    }
   }
   if (m_sparse) {
     e.Hs = restrict_to(hessian_sparse(e.terms, p.n_dof()), m_dofs);
-    return e;
+    return;
+  }
+  if (m_all_dofs) {
+    hessian_dense(e.terms, p.n_dof(), HessianPart::full, e.H);
+    return;
   }
   const Eigen::MatrixXd H = hessian_dense(e.terms, p.n_dof());
   e.H.resize(n, n);
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) e.H(a, b) = H(m_dofs[a], m_dofs[b]);
-  return e;
+}
+
+void FrozenNetwork::complete(const Packing& p, FrozenEvaluation& e) const {
+  if (e.has_affine) return;
+  const int n = static_cast<int>(m_dofs.size());
+  affine_derivatives(e.terms, p.n_dof(), e.affine);
+  e.Xi.resize(n, 2);
+  for (int a = 0; a < n; ++a) {
+    e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
+    e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
+  }
+  e.has_affine = true;
 }
 
 Eigen::VectorXd FrozenNetwork::without_translations(const Eigen::VectorXd& v) const {
-  if (m_sparse) return v - m_translations * (m_translations.transpose() * v);
-  // The dense path keeps its projector product, and with it its results bit for bit.
-  const int n = static_cast<int>(v.size());
-  return (Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose()) * v;
+  return v - m_translations * (m_translations.transpose() * v);
 }
 
 Eigen::MatrixXd FrozenNetwork::stability_matrix(const Packing& p, PathKind kind,
                                                 const FrozenEvaluation& e, double P_target) const {
   const int n = static_cast<int>(m_dofs.size());
-  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
-  if (kind != PathKind::pressure) return Pi * e.H * Pi;
+  if (kind != PathKind::pressure) return projected(e.H, m_translations);
   // Enthalpy E = U + P_t A in (q, ln lambda): dE/dln lambda = U_lambda + 2 P_t A.
+  // Pressure paths (the jamming line, a small part of a map's cost) keep the dense projector
+  // products. With projected() here, the corrector on one N = 6, R = 1.5 test path (P_t = 1e-5,
+  // seed 4) converged 7e-10 past a fold, at lambda_min = -6e-13 (inside the crossing tolerance),
+  // and the engine took that for a state of the family; whether such a solve converges is
+  // decided by round-off, so this is a choice of rounding, not a more accurate form.
+  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
   Eigen::MatrixXd K(n + 1, n + 1);
   K.topLeftCorner(n, n) = Pi * e.H * Pi;
   K.topRightCorner(n, 1) = Pi * e.Xi.col(1);
@@ -133,12 +204,11 @@ GaugedSparseMatrix FrozenNetwork::sparse_stability_matrix(const Packing& p, Path
 
 double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
   if (m_sparse) return sparse_stability_matrix(p, kind, e, e.P).min_eigenvalue();
-  const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
-  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(K.rows(), 1);
-  return gauged_solve(K, zero, 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes)).min_eigenvalue;
+  return gauged_min_eigenvalue(stability_matrix(p, kind, e, e.P),
+                               2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes));
 }
 
-CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target) const {
+CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end) const {
   CorrectorResult res;
   const int n = static_cast<int>(m_dofs.size());
   const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
@@ -147,7 +217,11 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     const double r = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
     return kind == PathKind::pressure ? std::max(r, std::abs(e.P - P_target) * s.box.L) : r;
   };
-  FrozenEvaluation e = evaluate(p);
+  // The iterations need the affine derivatives only for the scaling unknown of pressure paths.
+  const bool with_affine = kind == PathKind::pressure;
+  FrozenEvaluation local;
+  FrozenEvaluation& e = at_end != nullptr ? *at_end : local;
+  evaluate(p, with_affine, e);
   double m = merit(e, p);
   double best = m;
   int stalled = 0;
@@ -162,8 +236,9 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   }
   // The best iterate is kept: next to a fold K is nearly singular, and a Newton step from a state
   // already at the round-off floor can throw it far off.
-  Packing best_state = p;
-  FrozenEvaluation best_e = e;
+  // (Only q and the box change here; the evaluation of the best state is redone if it is restored.)
+  Eigen::VectorXd best_q = p.q;
+  Box best_box = p.box;
   double best_merit = m;
   for (int it = 0; it < 40; ++it) {
     res.iterations = it;
@@ -197,19 +272,21 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     // convergence sets in (a backtracking search was tried and crawls there instead).
     for (int a = 0; a < n; ++a) p.q[m_dofs[a]] += x(a, 0);
     if (kind == PathKind::pressure) apply_scaling(p, std::exp(std::clamp(x(n, 0), -0.01, 0.01)));
-    e = evaluate(p);
+    evaluate(p, with_affine, e);
     m = merit(e, p);
     if (!std::isfinite(m)) break;
     if (m < best_merit) {
       best_merit = m;
-      best_state = p;
-      best_e = e;
+      best_q = p.q;
+      best_box = p.box;
     }
   }
   if (!(m <= best_merit)) {
-    p = std::move(best_state);
-    e = std::move(best_e);
+    p.q = best_q;
+    p.box = best_box;
+    evaluate(p, with_affine, e);
   }
+  if (at_end != nullptr) complete(p, e);
   res.residual = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
   if (kind == PathKind::pressure) res.pressure_error = std::abs(e.P - P_target) / P_target;
   // P carries an absolute round-off of ~1e-16 sigma_s in each overlap (r is ~1, the overlap ~P):
