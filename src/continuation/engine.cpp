@@ -477,34 +477,26 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, doubl
   // singular point (all contacts opening at unjamming, a fold) a predictor from the far base
   // leaves the corrector's basin and a failure there would pass for the end of the family.
   Point near = base;
-  // Each parameter is solved once: Brent re-evaluates the ends of its bracket, and the stages
-  // below re-evaluate its result (a second solve there, from a nearer state, gave the same state
-  // to round-off at the cost of a corrector run, a tangent and the test functions).
-  std::map<double, double> values;
   auto value = [&](double tau) {
-    if (const auto it = values.find(tau); it != values.end()) return it->second;
-    double v = std::numeric_limits<double>::infinity();
     std::optional<Packing> p = solve_at(near, tau);
     if (!p) {  // no converged state of the family: beyond its end
       failed.push_back(tau);
-      v = -1.0;
-    } else {
-      solved[tau] = *p;
-      Point pt = make_point(std::move(*p));
-      pt.tau = tau;
-      for (const TestFunction& g : pt.tests) {
-        if (key_of(g) != key) continue;
-        v = g.value;
-        if (g.has_rate) rates[tau] = g.rate;
-        if (v > 0) {
-          positive.push_back(tau);
-          if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
-        }
-        break;
-      }
+      return -1.0;
     }
-    values[tau] = v;
-    return v;
+    solved[tau] = *p;
+    Point pt = make_point(std::move(*p));
+    pt.tau = tau;
+    for (const TestFunction& g : pt.tests) {
+      if (key_of(g) != key) continue;
+      const double v = g.value;
+      if (g.has_rate) rates[tau] = g.rate;
+      if (v > 0) {
+        positive.push_back(tau);
+        if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
+      }
+      return v;
+    }
+    return std::numeric_limits<double>::infinity();
   };
   // Crossings are detected at -eps, so that a term at its boundary within round-off counts on the
   // valid side. Stage 1 brackets the root of value + eps, which is a sign change on the step even
