@@ -98,15 +98,8 @@ void FrozenNetwork::evaluate(const Packing& p, bool with_affine, FrozenEvaluatio
     e.g.resize(n);
     for (int a = 0; a < n; ++a) e.g[a] = g[m_dofs[a]];
   }
-  e.has_affine = with_affine;
-  if (with_affine) {
-    affine_derivatives(e.terms, p.n_dof(), e.affine);
-    e.Xi.resize(n, 2);
-    for (int a = 0; a < n; ++a) {
-      e.Xi(a, 0) = e.affine.Xi[0][m_dofs[a]];
-      e.Xi(a, 1) = e.affine.Xi[1][m_dofs[a]];
-    }
-  }
+  e.has_affine = false;
+  if (with_affine) complete(p, e);
   if (m_sparse) {
     e.Hs = restrict_to(hessian_sparse(e.terms, p.n_dof()), m_dofs);
     return;

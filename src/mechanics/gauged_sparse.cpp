@@ -56,7 +56,6 @@ SpMat reduced_matrix(const SpMat& M, const Reduction& red, const std::vector<Gau
   return A;
 }
 
-
 }  // namespace
 
 Eigen::MatrixXd translation_modes(const Packing& p, const std::vector<int>& dofs) {

@@ -109,6 +109,22 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   const Eigen::VectorXd inv_m = inverse_masses(p);
   const double e_unjammed = opt.unjammed_energy_per_particle * p.N();
 
+  // Newton from the current state; a minimum it converges to is taken (true) if `accept` agrees.
+  NewtonResult nr;
+  auto newton_to_minimum = [&](auto&& accept) {
+    Eigen::VectorXd q = p.q;
+    nr = newton_minimize(hessian_objective(p, nl), q, opt.newton);
+    res.newton_iterations += nr.iterations;
+    if (!(nr.converged && nr.is_minimum && accept())) return false;
+    p.q = q;
+    res.converged = true;
+    res.message.clear();
+    res.energy = nr.energy;
+    res.max_force = nr.max_force;
+    res.jammed = nr.energy >= e_unjammed;
+    return true;
+  };
+
   FireOptions fo = opt.fire;
   fo.energy_tol = e_unjammed;
   double handover = opt.handover;
@@ -127,34 +143,16 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
       // FIRE can crawl for millions of steps along a very soft valley (low pressure, elongated
       // particles) short of the hand-over force; Newton from there may find the minimum it was
       // crawling towards. Kept only if it ends on a minimum, below the energy FIRE reached.
-      if (!opt.use_newton || !res.jammed) return res;
-      Eigen::VectorXd q = p.q;
-      const NewtonResult nr = newton_minimize(hessian_objective(p, nl), q, opt.newton);
-      res.newton_iterations += nr.iterations;
-      if (!(nr.converged && nr.is_minimum && nr.energy <= fr.energy && nr.energy >= e_unjammed)) return res;
-      p.q = q;
-      res.converged = true;
-      res.message.clear();
-      res.energy = nr.energy;
-      res.max_force = nr.max_force;
+      if (opt.use_newton && res.jammed) {
+        newton_to_minimum([&] { return nr.energy <= fr.energy && nr.energy >= e_unjammed; });
+      }
       return res;
     }
     if (!res.jammed || !opt.use_newton) {
       res.converged = true;
       return res;
     }
-    Eigen::VectorXd q = p.q;
-    const NewtonResult nr = newton_minimize(hessian_objective(p, nl), q, opt.newton);
-    res.newton_iterations += nr.iterations;
-    if (nr.converged && nr.is_minimum) {
-      p.q = q;
-      res.converged = true;
-      res.message.clear();
-      res.energy = nr.energy;
-      res.max_force = nr.max_force;
-      res.jammed = nr.energy >= e_unjammed;
-      return res;
-    }
+    if (newton_to_minimum([] { return true; })) return res;
     res.message = "Newton: " + (nr.is_minimum ? nr.message : std::string("ended off a minimum"));
     if (nr.is_minimum || !escape_saddle(p, nl, gobj)) handover *= 1e-3;
   }

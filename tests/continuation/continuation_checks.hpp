@@ -601,10 +601,7 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       const RawNetwork added_raw = raw_network(Network{ev.added}, before);
       EXPECT_TRUE(added_raw.ok) << where << ": a caged rattler's new contact does not touch at the event";
       double worst = 0;
-      for (const TermState& s : added_raw.network.terms) {
-        const Term tm = evaluate_term(before, s.key, Projection::automatic, 0, false);
-        worst = std::max(worst, std::abs(tm.g.r - tm.sigma));
-      }
+      for (const TermState& s : added_raw.network.terms) worst = std::max(worst, std::abs(term_gap(before, s.key)));
       ++local.caged;
       EXPECT_LT(worst, kTolBoundary) << where << ": a caged rattler's new contact is " << worst << " from touching";
     } else if (!trig) {
