@@ -35,6 +35,7 @@ add_library(phigamma_core
   protocols/initial_condition.cpp
   protocols/compression.cpp
   analysis/linear_fit.cpp
+  analysis/root_bracket.cpp
   analysis/scaling_fit.cpp
   ensemble/modulus_split.cpp
   ensemble/seed_run.cpp

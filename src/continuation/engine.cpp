@@ -8,10 +8,8 @@
 #include <optional>
 #include <utility>
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
-
 #include "analysis/linear_fit.hpp"
+#include "analysis/root_bracket.hpp"
 #include "continuation/frozen_network.hpp"
 #include "continuation/stress_dilatancy.hpp"
 #include "continuation/test_functions.hpp"
@@ -175,8 +173,9 @@ class Engine {
     bool family_ends = false;
     std::optional<Packing> state;  ///< the family's state at tau, if the root finder solved there
   };
-  Root locate(const Point& base, const TestFunction& f, double tau_hi);
-  Root locate_root(const Point& base, const TestFunction& f, double tau_hi, std::map<double, Packing>& solved);
+  /// The root of test function f (of base.tests) between base and hi, where it has crossed.
+  Root locate(const Point& base, const TestFunction& f, const Point& hi);
+  Root locate_root(const Point& base, const TestFunction& f, const Point& hi, std::map<double, Packing>& solved);
   Point locate_fold(const Point& cur, double tau_fail);
   bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
   bool relax_rattlers(Point& pt);
@@ -431,80 +430,70 @@ void Engine::end_family(const Point& pt, int end_event, bool fold) {
   m_family_states.clear();
 }
 
-double gsl_trampoline(double x, void* params) {
-  return (*static_cast<const std::function<double(double)>*>(params))(x);
-}
-
-/// Brent's method on [a, b] (f(a), f(b) of opposite signs) to tolerance tol; returns the final
-/// bracket, or nothing if GSL refuses it.
-std::optional<std::pair<double, double>> brent_bracket(const std::function<double(double)>& f, double a, double b,
-                                                       double tol) {
-  gsl_function F{&gsl_trampoline, const_cast<std::function<double(double)>*>(&f)};
-  gsl_error_handler_t* old = gsl_set_error_handler_off();
-  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  std::optional<std::pair<double, double>> out;
-  double lo = std::min(a, b), hi = std::max(a, b);
-  if (gsl_root_fsolver_set(s, &F, lo, hi) == GSL_SUCCESS) {
-    for (int it = 0; it < 200; ++it) {
-      if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
-      lo = gsl_root_fsolver_x_lower(s);
-      hi = gsl_root_fsolver_x_upper(s);
-      if (gsl_root_test_interval(lo, hi, tol, 0) == GSL_SUCCESS) break;
-    }
-    out.emplace(lo, hi);
-  }
-  gsl_root_fsolver_free(s);
-  gsl_set_error_handler(old);
-  return out;
-}
-
-Engine::Root Engine::locate(const Point& base, const TestFunction& f, double tau_hi) {
+Engine::Root Engine::locate(const Point& base, const TestFunction& f, const Point& hi) {
   std::map<double, Packing> solved;  // the states the root finder found, by parameter
-  Root root = locate_root(base, f, tau_hi, solved);
+  Root root = locate_root(base, f, hi, solved);
   if (const auto it = solved.find(root.tau); it != solved.end()) root.state = std::move(it->second);
   return root;
 }
 
-Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, double tau_hi,
+Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, const Point& hi,
                                  std::map<double, Packing>& solved) {
   const TestKey key = key_of(f);
   std::vector<double> failed;  // parameters where the corrector found no state
   const double eps = crossing_eps(f);
   // Every evaluated parameter with a positive value: the valid side for the second stage.
   std::vector<double> positive;
-  std::map<double, double> rates;  // d value / d tau at the evaluated parameters
+  std::map<double, ValueRate> seen;  // value and d value / d tau at the evaluated parameters
   // Trial states are predicted from the valid state closest to the root found so far: near a
   // singular point (all contacts opening at unjamming, a fold) a predictor from the far base
   // leaves the corrector's basin and a failure there would pass for the end of the family.
   Point near = base;
-  auto value = [&](double tau) {
+  auto value = [&](double tau) -> ValueRate {
     std::optional<Packing> p = solve_at(near, tau);
     if (!p) {  // no converged state of the family: beyond its end
       failed.push_back(tau);
-      return -1.0;
+      return seen[tau] = {-1.0, kNaN};
     }
     solved[tau] = *p;
     Point pt = make_point(std::move(*p));
     pt.tau = tau;
     for (const TestFunction& g : pt.tests) {
       if (key_of(g) != key) continue;
-      const double v = g.value;
-      if (g.has_rate) rates[tau] = g.rate;
-      if (v > 0) {
+      const ValueRate v{g.value, g.has_rate ? g.rate : kNaN};
+      if (v.value > 0) {
         positive.push_back(tau);
         if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
       }
-      return v;
+      return seen[tau] = v;
     }
-    return std::numeric_limits<double>::infinity();
+    return seen[tau] = {std::numeric_limits<double>::infinity(), kNaN};
+  };
+  auto shifted = [&](double tau) {
+    ValueRate v = value(tau);
+    v.value += eps;
+    return v;
   };
   // Crossings are detected at -eps, so that a term at its boundary within round-off counts on the
   // valid side. Stage 1 brackets the root of value + eps, which is a sign change on the step even
   // when the value starts at -eps < value <= 0 (a term just added at a point change); if value + eps
   // is already <= 0 at the base, the event is at the base. Stage 2 moves to the root of the value
   // itself (the physical event): stage 1 alone put slowly moving terms eps / rate past it.
-  if (value(base.tau) + eps <= 0) return {base.tau, false, {}};
-  const auto b1 = brent_bracket([&](double t) { return value(t) + eps; }, base.tau, tau_hi, m_opt.locate_tol);
+  // Both stages are Newton steps on the test function's rate along the tangent (bisection where
+  // that fails): the step was sized so that the root is near, and a few solves bracket it.
+  // The ends are known: f itself at the base, and its counterpart at hi.
+  auto known = [&](const Point& pt) -> ValueRate {
+    for (const TestFunction& g : pt.tests) {
+      if (key_of(g) == key) return seen[pt.tau] = {g.value, g.has_rate ? g.rate : kNaN};
+    }
+    return seen[pt.tau] = {std::numeric_limits<double>::infinity(), kNaN};
+  };
+  if (known(base).value > 0) positive.push_back(base.tau);
+  const ValueRate at_base{seen[base.tau].value + eps, seen[base.tau].rate};
+  if (at_base.value <= 0) return {base.tau, false, {}};
+  ValueRate at_hi = known(hi);
+  at_hi.value += eps;
+  const auto b1 = newton_bracket(shifted, base.tau, at_base, hi.tau, at_hi, m_opt.locate_tol);
   if (!b1) return {base.tau, false, {}};
   double valid = m_dir > 0 ? b1->first : b1->second;  // the family still holds there
   const double invalid = m_dir > 0 ? b1->second : b1->first;
@@ -513,21 +502,21 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, doubl
   // root there, which a fresh force evaluation sees: one Newton step in tau onto the root, kept
   // if the value there is zero within round-off.
   auto onto_root = [&](double tau) {
-    const double v = value(tau);
-    const auto r = rates.find(tau);
-    if (!(v > 0) || r == rates.end() || !(m_dir * r->second < 0)) return tau;
-    const double t2 = tau + v / std::abs(r->second) * m_dir;
-    const double v2 = value(t2);
-    return v2 > -eps && v2 < v ? t2 : tau;
+    const ValueRate v = seen.at(tau);
+    if (!(v.value > 0) || !(m_dir * v.rate < 0)) return tau;
+    const double t2 = tau + v.value / std::abs(v.rate) * m_dir;
+    const double v2 = value(t2).value;
+    return v2 > -eps && v2 < v.value ? t2 : tau;
   };
-  if (value(valid) > 0) return {onto_root(valid), false, {}};
+  const ValueRate at_valid = seen.at(valid);
+  if (at_valid.value > 0) return {onto_root(valid), false, {}};
   // The value root lies before `valid`: bracket it from the closest positive evaluation before.
   double from = kNaN;
   for (double t : positive) {
     if (m_dir * (valid - t) > 0 && (!std::isfinite(from) || m_dir * (t - from) > 0)) from = t;
   }
   if (!std::isfinite(from)) return {valid, false, {}};
-  const auto b2 = brent_bracket(value, from, valid, m_opt.locate_tol);
+  const auto b2 = newton_bracket(value, from, seen.at(from), valid, at_valid, m_opt.locate_tol);
   if (b2) {
     valid = m_dir > 0 ? b2->first : b2->second;
     if (std::find(failed.begin(), failed.end(), m_dir > 0 ? b2->second : b2->first) != failed.end()) return {valid, true, {}};
@@ -1217,7 +1206,7 @@ PathResult Engine::run(const Packing& start) {
     std::vector<std::pair<double, const TestFunction*>> roots;
     std::map<double, Packing> root_states;
     for (const TestFunction* f : crossed) {
-      const Root root = locate(cur, *f, nxt.tau);
+      const Root root = locate(cur, *f, nxt);
       roots.emplace_back(root.tau, f);
       if (root.state) root_states.emplace(root.tau, std::move(*root.state));
       if (root.family_ends && !at_fold && (!family_ends_at || m_dir * (root.tau - *family_ends_at) < 0)) {
