@@ -56,6 +56,46 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
   return x - Z * (Z.transpose() * x);
 }
 
+double gauged_min_eigenvalue(const Eigen::MatrixXd& M, int n_zero) {
+  if (M.rows() == 0) return -std::numeric_limits<double>::infinity();
+  // The same eigenvalues as gauged_solve's decomposition (eigenvectors do not change them).
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd& lam = es.eigenvalues();
+  const int n = static_cast<int>(lam.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int c) { return std::abs(lam[a]) < std::abs(lam[c]); });
+  double out = std::numeric_limits<double>::infinity();
+  for (int k = std::min(n_zero, n); k < n; ++k) out = std::min(out, lam[order[k]]);
+  return out;
+}
+
+namespace {
+
+/// Pi H Pi with Pi = I - T T^T (T: orthonormal columns), as H - T W^T - W T^T + T (T^T W) T^T
+/// with W = H T: matrix-vector products only (two dense n x n products cost more at small n).
+/// H is symmetric; the result is made exactly symmetric.
+Eigen::MatrixXd projected(const Eigen::MatrixXd& H, const Eigen::MatrixXd& T) {
+  const int n = static_cast<int>(H.rows()), k = static_cast<int>(T.cols());
+  Eigen::MatrixXd W(n, k);
+  for (int j = 0; j < k; ++j) W.col(j).noalias() = H * T.col(j);
+  const Eigen::MatrixXd S = T.transpose() * W;
+  Eigen::MatrixXd out(n, n);
+  for (int b = 0; b < n; ++b) {
+    for (int a = b; a < n; ++a) {
+      double v = H(a, b);
+      for (int i = 0; i < k; ++i) {
+        v -= T(a, i) * W(b, i) + W(a, i) * T(b, i);
+        for (int j = 0; j < k; ++j) v += T(a, i) * S(i, j) * T(b, j);
+      }
+      out(a, b) = out(b, a) = v;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy, LinearAlgebra la)
     : m_network(std::move(backbone)), m_floppy(std::move(floppy)) {
   m_dofs = non_rattler_dofs(p, m_floppy);
@@ -127,18 +167,20 @@ void FrozenNetwork::complete(const Packing& p, FrozenEvaluation& e) const {
 }
 
 Eigen::VectorXd FrozenNetwork::without_translations(const Eigen::VectorXd& v) const {
-  if (m_sparse) return v - m_translations * (m_translations.transpose() * v);
-  // The dense path keeps its projector product, and with it its results bit for bit.
-  const int n = static_cast<int>(v.size());
-  return (Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose()) * v;
+  return v - m_translations * (m_translations.transpose() * v);
 }
 
 Eigen::MatrixXd FrozenNetwork::stability_matrix(const Packing& p, PathKind kind,
                                                 const FrozenEvaluation& e, double P_target) const {
   const int n = static_cast<int>(m_dofs.size());
-  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
-  if (kind != PathKind::pressure) return Pi * e.H * Pi;
+  if (kind != PathKind::pressure) return projected(e.H, m_translations);
   // Enthalpy E = U + P_t A in (q, ln lambda): dE/dln lambda = U_lambda + 2 P_t A.
+  // Pressure paths (the jamming line, a small part of a map's cost) keep the dense projector
+  // products. With projected() here, the corrector on one N = 6, R = 1.5 test path (P_t = 1e-5,
+  // seed 4) converged 7e-10 past a fold, at lambda_min = -6e-13 (inside the crossing tolerance),
+  // and the engine took that for a state of the family; whether such a solve converges is
+  // decided by round-off, so this is a choice of rounding, not a more accurate form.
+  const Eigen::MatrixXd Pi = Eigen::MatrixXd::Identity(n, n) - m_translations * m_translations.transpose();
   Eigen::MatrixXd K(n + 1, n + 1);
   K.topLeftCorner(n, n) = Pi * e.H * Pi;
   K.topRightCorner(n, 1) = Pi * e.Xi.col(1);
@@ -155,9 +197,8 @@ GaugedSparseMatrix FrozenNetwork::sparse_stability_matrix(const Packing& p, Path
 
 double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
   if (m_sparse) return sparse_stability_matrix(p, kind, e, e.P).min_eigenvalue();
-  const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
-  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(K.rows(), 1);
-  return gauged_solve(K, zero, 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes)).min_eigenvalue;
+  return gauged_min_eigenvalue(stability_matrix(p, kind, e, e.P),
+                               2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes));
 }
 
 CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end) const {

@@ -112,5 +112,7 @@ GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int
 /// The same with the gauge modes given (orthonormal columns of Z, e.g. zero_modes of a nearby
 /// matrix): x solves M x = b in the complement of span(Z), by one LDLT.
 Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, const Eigen::MatrixXd& Z);
+/// gauged_solve(M, b, n_zero).min_eigenvalue without the solve (eigenvalues only).
+double gauged_min_eigenvalue(const Eigen::MatrixXd& M, int n_zero);
 
 }  // namespace phigamma

@@ -1,6 +1,6 @@
 // Tests of gauged_solve (src/continuation/frozen_network.cpp): the LDLT solve in the complement of
 // given gauge modes, which the Newton corrector uses once its steps are small, equals the
-// eigendecomposition solve.
+// eigendecomposition solve; gauged_min_eigenvalue equals its smallest kept eigenvalue.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -39,6 +39,8 @@ TEST(GaugedSolve, WithGivenGaugeModesEqualsTheEigendecompositionSolve) {
       const Eigen::MatrixXd Pb = b - Z * (Z.transpose() * b);
       EXPECT_LT((M * x - Pb).cwiseAbs().maxCoeff(), 1e-10 * b.cwiseAbs().maxCoeff());
       EXPECT_LT((Z.transpose() * x).cwiseAbs().maxCoeff(), 1e-10 * x.cwiseAbs().maxCoeff());
+      // The eigenvalues-only form (FrozenNetwork::stability) gives the same number, bit for bit.
+      EXPECT_EQ(gauged_min_eigenvalue(M, n_zero), ref.min_eigenvalue);
     }
   }
 }
