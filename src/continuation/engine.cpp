@@ -83,6 +83,13 @@ bool balanced_state(const Packing& p, const std::vector<char>* rattler = nullptr
   return b.max_force <= 1e-9 * b.scale + 1e-13;
 }
 
+/// Every test function of a family's first state (but the instability) on the valid side.
+bool starts_valid(const Point& pt) {
+  return std::none_of(pt.tests.begin(), pt.tests.end(), [](const TestFunction& f) {
+    return f.kind != EventKind::instability && f.value < -crossing_eps(f);
+  });
+}
+
 class Engine {
  public:
   Engine(const EngineOptions& opt) : m_opt(opt) {}
@@ -782,6 +789,21 @@ bool Engine::relax_after_jump(Packing& past) {
     }
     const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
     if (c.converged && stab > 0) {
+      // FIRE can leave a pair touching within round-off, which of_state() drops as force-free;
+      // if the path closes it, its test function starts past the boundary (value < -eps) and
+      // the crossing is never seen (N = 16, R = 2, P = 1e-3, seed 3: an overlap of 2e-14 grew
+      // to 6e-3 on one family). Then the family is re-derived keeping every touching term.
+      if (!starts_valid(make_point(corrected))) {
+        Packing again = corrected;
+        const FrozenNetwork previous = *m_fam;
+        set_family(FrozenNetwork::of_state(again, 0.0, m_opt.linear_algebra));
+        if (m_fam->correct(again, m_opt.kind, m_opt.P_target).converged &&
+            m_fam->stability(again, m_opt.kind, m_fam->evaluate(again)) > 0 && starts_valid(make_point(again))) {
+          corrected = again;
+        } else {
+          set_family(previous);
+        }
+      }
       past = corrected;
       m_res.message.clear();
       return true;
@@ -972,10 +994,7 @@ PathResult Engine::run(const Packing& start) {
       return m_res;
     }
     cur = make_point(p0);
-    const bool valid = std::none_of(cur.tests.begin(), cur.tests.end(), [](const TestFunction& f) {
-      return f.kind != EventKind::instability && f.value < -crossing_eps(f);
-    });
-    if (valid || attempt == 4) break;
+    if (starts_valid(cur) || attempt == 4) break;
   }
   // Rattlers are frozen by the corrector, which moves their cage (P is restored to P_t): let them
   // settle in it, as at every accepted step.

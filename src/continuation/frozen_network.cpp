@@ -316,6 +316,14 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
     const GaugedSparseMatrix K = sparse_stability_matrix(p, kind, e, e.P);
     x = K.solve(rhs);
     t.min_eigenvalue = K.min_eigenvalue();
+  } else if (n_zero == 2 && n > 0) {
+    // The gauge modes are the translations, exact null vectors: one LDLT in their complement,
+    // and lambda_min from the eigenvalues alone (no eigenvectors: several times cheaper).
+    const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
+    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(K.rows(), 2);
+    Z.topRows(n) = m_translations;
+    x = gauged_solve(K, rhs, Z).col(0);
+    t.min_eigenvalue = gauged_min_eigenvalue(K, n_zero);
   } else {
     const GaugedSolve s = gauged_solve(stability_matrix(p, kind, e, e.P), rhs, n_zero);
     x = s.x.col(0);
