@@ -39,7 +39,7 @@ struct EngineOptions {
   bool family_curvature = true;  ///< d2phi/dgamma2 of every family (stencil near its middle)
   double max_step = 1e-2;        ///< largest step in tau
   double min_step = 1e-14;       ///< below this a failing corrector ends the family (instability)
-  double locate_tol = 1e-12;     ///< root tolerance in tau (GSL Brent)
+  double locate_tol = 1e-12;     ///< root tolerance in tau (width of the final bracket)
   double simultaneous_tol = 1e-10;  ///< roots closer than this are one event
   /// Jump changes: relax from this far past the event (in tau), after the instability of the
   /// old family, with FIRE then Newton; pressure paths then restore P_t by the paper protocol.
