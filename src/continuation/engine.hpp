@@ -44,7 +44,17 @@ struct EngineOptions {
   /// Jump changes: relax from this far past the event (in tau), after the instability of the
   /// old family, with FIRE then Newton; pressure paths then restore P_t by the paper protocol.
   double jump_offset = 1e-6;
-  RelaxOptions relax;
+  /// The relaxation after a jump. Just past a fold the state sits by the fold's ghost, where the
+  /// forces are small but there is no stationary point: FIRE meets the Newton hand-over within a
+  /// few dozen steps and Newton then crawls (5-10 iterations gaining little each). So Newton gives
+  /// up after 3 slow iterations, and FIRE goes on to a 1e-3 tighter hand-over (as after any
+  /// Newton failure); on the N = 6 maps that halves the cost of a jump relaxation.
+  RelaxOptions relax = jump_relax_options();
+  static RelaxOptions jump_relax_options() {
+    RelaxOptions r;
+    r.newton.max_slow_iterations = 3;
+    return r;
+  }
   /// Dense or sparse Hessian solves and eigenvalues (automatic: sparse above kDenseDofLimit).
   LinearAlgebra linear_algebra = LinearAlgebra::automatic;
   int max_events = 100000;

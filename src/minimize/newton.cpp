@@ -89,6 +89,7 @@ NewtonResult newton_minimize(const HessianObjective& f, Eigen::VectorXd& q, cons
   auto max_abs = [](const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; };
   res.energy = e.energy;
   res.max_force = max_abs(e.gradient);
+  int slow = 0;
   for (int it = 0;; ++it) {
     res.iterations = it;
     if (!std::isfinite(res.max_force)) {
@@ -133,8 +134,16 @@ NewtonResult newton_minimize(const HessianObjective& f, Eigen::VectorXd& q, cons
         }
       }
     }
+    const double force_before = res.max_force;
     res.energy = e.energy;
     res.max_force = max_abs(e.gradient);
+    slow = res.max_force > 0.5 * force_before ? slow + 1 : 0;
+    if (accepted && opt.max_slow_iterations > 0 && slow >= opt.max_slow_iterations &&
+        !(res.max_force < opt.force_tol)) {
+      res.message = "no quadratic convergence (" + std::to_string(slow) + " slow iterations)";
+      res.is_minimum = s.is_minimum;
+      return res;
+    }
     if (!accepted) {
       res.converged = res.max_force < opt.force_tol;
       res.message = res.converged ? "" : "stagnated at the round-off floor or off a minimum";

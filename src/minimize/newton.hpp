@@ -27,6 +27,10 @@ struct NewtonOptions {
   double shift = 1e-12;
   /// Dense LDLT up to this many degrees of freedom, sparse (simplicial) LDLT above.
   int dense_limit = 200;
+  /// Give up (not converged) after this many consecutive iterations that each reduced max |dU/dq|
+  /// by less than half: Newton is not in its quadratic regime (e.g. next to the ghost of a fold,
+  /// where there is no stationary point to converge to). 0: never.
+  int max_slow_iterations = 0;
 };
 
 struct NewtonResult {

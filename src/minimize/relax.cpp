@@ -33,7 +33,11 @@ bool escape_saddle(Packing& p, NeighbourList& nl, const GradientObjective& f) {
   Eigen::VectorXd v;
   if (!use_sparse(LinearAlgebra::automatic, p.n_dof())) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(hessian_dense(terms, p.n_dof()));
-    if (es.eigenvalues()[0] >= 0) return false;
+    // Zero modes (translations, rattlers) come out at +-1e-16 of the largest eigenvalue: a
+    // "negative" one of those is no saddle, and a step along it (a translation) lowers the energy
+    // only by round-off, after which Newton repeats the same failure. The threshold is the sparse
+    // branch's.
+    if (es.eigenvalues()[0] >= -1e-12 * es.eigenvalues().cwiseAbs().maxCoeff()) return false;
     v = es.eigenvectors().col(0);
   } else {  // large N: the negative direction nearest zero (rattlers and translations are zero modes)
     const Eigen::SparseMatrix<double> H = hessian_sparse(terms, p.n_dof());
@@ -111,9 +115,9 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
 
   // Newton from the current state; a minimum it converges to is taken (true) if `accept` agrees.
   NewtonResult nr;
-  auto newton_to_minimum = [&](auto&& accept) {
+  auto newton_to_minimum = [&](const NewtonOptions& no, auto&& accept) {
     Eigen::VectorXd q = p.q;
-    nr = newton_minimize(hessian_objective(p, nl), q, opt.newton);
+    nr = newton_minimize(hessian_objective(p, nl), q, no);
     res.newton_iterations += nr.iterations;
     if (!(nr.converged && nr.is_minimum && accept())) return false;
     p.q = q;
@@ -143,8 +147,11 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
       // FIRE can crawl for millions of steps along a very soft valley (low pressure, elongated
       // particles) short of the hand-over force; Newton from there may find the minimum it was
       // crawling towards. Kept only if it ends on a minimum, below the energy FIRE reached.
+      // (Without the slow-iteration limit: from far away it may need many damped steps.)
       if (opt.use_newton && res.jammed) {
-        newton_to_minimum([&] { return nr.energy <= fr.energy && nr.energy >= e_unjammed; });
+        NewtonOptions patient = opt.newton;
+        patient.max_slow_iterations = 0;
+        newton_to_minimum(patient, [&] { return nr.energy <= fr.energy && nr.energy >= e_unjammed; });
       }
       return res;
     }
@@ -152,7 +159,7 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
       res.converged = true;
       return res;
     }
-    if (newton_to_minimum([] { return true; })) return res;
+    if (newton_to_minimum(opt.newton, [] { return true; })) return res;
     res.message = "Newton: " + (nr.is_minimum ? nr.message : std::string("ended off a minimum"));
     if (nr.is_minimum || !escape_saddle(p, nl, gobj)) handover *= 1e-3;
   }
