@@ -456,6 +456,13 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, const
   // singular point (all contacts opening at unjamming, a fold) a predictor from the far base
   // leaves the corrector's basin and a failure there would pass for the end of the family.
   Point near = base;
+  // f's value and rate at a state of the family (infinite if the pair is no longer a candidate).
+  auto lookup = [&](const Point& pt) -> ValueRate {
+    for (const TestFunction& g : pt.tests) {
+      if (key_of(g) == key) return {g.value, g.has_rate ? g.rate : kNaN};
+    }
+    return {std::numeric_limits<double>::infinity(), kNaN};
+  };
   auto value = [&](double tau) -> ValueRate {
     std::optional<Packing> p = solve_at(near, tau);
     if (!p) {  // no converged state of the family: beyond its end
@@ -465,16 +472,12 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, const
     solved[tau] = *p;
     Point pt = make_point(std::move(*p));
     pt.tau = tau;
-    for (const TestFunction& g : pt.tests) {
-      if (key_of(g) != key) continue;
-      const ValueRate v{g.value, g.has_rate ? g.rate : kNaN};
-      if (v.value > 0) {
-        positive.push_back(tau);
-        if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
-      }
-      return seen[tau] = v;
+    const ValueRate v = lookup(pt);
+    if (std::isfinite(v.value) && v.value > 0) {
+      positive.push_back(tau);
+      if (m_dir * (tau - near.tau) > 0) near = std::move(pt);
     }
-    return seen[tau] = {std::numeric_limits<double>::infinity(), kNaN};
+    return seen[tau] = v;
   };
   auto shifted = [&](double tau) {
     ValueRate v = value(tau);
@@ -486,19 +489,14 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, const
   // when the value starts at -eps < value <= 0 (a term just added at a point change); if value + eps
   // is already <= 0 at the base, the event is at the base. Stage 2 moves to the root of the value
   // itself (the physical event): stage 1 alone put slowly moving terms eps / rate past it.
-  // Both stages are Newton steps on the test function's rate along the tangent (bisection where
-  // that fails): the step was sized so that the root is near, and a few solves bracket it.
-  // The ends are known: f itself at the base, and its counterpart at hi.
-  auto known = [&](const Point& pt) -> ValueRate {
-    for (const TestFunction& g : pt.tests) {
-      if (key_of(g) == key) return seen[pt.tau] = {g.value, g.has_rate ? g.rate : kNaN};
-    }
-    return seen[pt.tau] = {std::numeric_limits<double>::infinity(), kNaN};
-  };
-  if (known(base).value > 0) positive.push_back(base.tau);
-  const ValueRate at_base{seen[base.tau].value + eps, seen[base.tau].rate};
+  // Both stages take Newton steps on the test function's rate along the tangent (bisection where
+  // that fails): the step was sized so that the root is near, and a few solves bracket it. The
+  // first bracket's ends are the known states, base and hi.
+  const ValueRate f_base = seen[base.tau] = lookup(base);
+  if (f_base.value > 0) positive.push_back(base.tau);
+  const ValueRate at_base{f_base.value + eps, f_base.rate};
   if (at_base.value <= 0) return {base.tau, false, {}};
-  ValueRate at_hi = known(hi);
+  ValueRate at_hi = seen[hi.tau] = lookup(hi);
   at_hi.value += eps;
   const auto b1 = newton_bracket(shifted, base.tau, at_base, hi.tau, at_hi, m_opt.locate_tol);
   if (!b1) return {base.tau, false, {}};
