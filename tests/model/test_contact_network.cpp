@@ -251,6 +251,37 @@ TEST(CanonicalNetwork, InvariantUnderLatticeShiftsOfParticles) {
   EXPECT_GT(n_cases, 20);
 }
 
+// A global translation (not a lattice shift) moves particles across cell edges, so the
+// primary-cell gauge of the translated copy differs: the canonical network must not depend on it,
+// also where a pair touches through two images with the same term types (dense small cells).
+TEST(CanonicalNetwork, InvariantUnderGlobalTranslations) {
+  std::mt19937_64 rng(777);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int n_states = 0, n_gauges_differ = 0;
+  for (double R : {1.0, 1.5, 2.0}) {
+    for (int N : {6, 16}) {
+      for (double gamma : {0.0, 0.3, 0.9}) {
+        for (double phi : {0.85, 0.95}) {
+          const Packing p = random_state(N, R, phi, gamma, 300u + N + static_cast<unsigned>(100 * phi));
+          const Network a = canonical_network(network_of_state(p), p);
+          ASSERT_FALSE(a.terms.empty());
+          ++n_states;
+          for (int k = 0; k < 8; ++k) {
+            Packing t = p;
+            const Eigen::Vector2d d = u(rng) * p.box.a1() + u(rng) * p.box.shift(0, 1);
+            for (int i = 0; i < N; ++i) t.set_centre(i, p.box.wrap(p.centre(i) + d));
+            const Network b = canonical_network(network_of_state(t), t);
+            n_gauges_differ += !(primary_cell_network(network_of_state(t), t) == primary_cell_network(network_of_state(p), p));
+            EXPECT_EQ(signature(a), signature(b)) << "R " << R << " N " << N << " gamma " << gamma << " phi " << phi
+                                                  << " translation " << k;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(n_gauges_differ, n_states);  // the translations do change the primary-cell gauge
+}
+
 // Regression: a centre exactly on a cell edge used to be wrapped into the neighbouring cell, so
 // canonical networks of wrapped and unwrapped copies differed.
 TEST(CanonicalNetwork, WrappedAndUnwrappedCopiesAgreeForACentreOnACellEdge) {
