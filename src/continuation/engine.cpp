@@ -100,10 +100,11 @@ class Engine {
   // --- states of the current family
   /// The state of the family at tau, predicted from base and corrected; `correction` (if given)
   /// receives max |q - q_predicted|.
-  std::optional<Packing> solve_at(const Point& base, double tau, double* correction = nullptr);
+  std::optional<Packing> solve_at(const Point& base, double tau, double* correction = nullptr,
+                                  bool quick_floor = false);
   /// The corrector from the predicted state p, with the path parameter set to tau exactly;
-  /// `correction`: how far it moved the state.
-  std::optional<Packing> correct_at(Packing p, double tau, double* correction = nullptr);
+  /// `correction`: how far it moved the state; `quick_floor`: see FrozenNetwork::correct.
+  std::optional<Packing> correct_at(Packing p, double tau, double* correction = nullptr, bool quick_floor = false);
   /// The family's state at tau, predicted by polynomial extrapolation of the states `history`
   /// (in path order, the last ones closest to tau; two or three are used) instead of a tangent.
   std::optional<Packing> solve_extrapolated(const std::vector<const Point*>& history, double tau);
@@ -214,13 +215,13 @@ class Engine {
   } m_last_solve;
 };
 
-std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* correction) {
+std::optional<Packing> Engine::solve_at(const Point& base, double tau, double* correction, bool quick_floor) {
   Packing p = base.p;
   FrozenNetwork::predict(p, m_opt.kind, base.t, tau - base.tau);
-  return correct_at(std::move(p), tau, correction);
+  return correct_at(std::move(p), tau, correction, quick_floor);
 }
 
-std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correction) {
+std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correction, bool quick_floor) {
   if (m_opt.kind == PathKind::gamma) {
     scale_to_phi(p, tau);
   } else {
@@ -228,7 +229,7 @@ std::optional<Packing> Engine::correct_at(Packing p, double tau, double* correct
   }
   const Eigen::VectorXd predicted = p.q;
   m_last_solve.valid = false;
-  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target, &m_last_solve.e);
+  const CorrectorResult c = m_fam->correct(p, m_opt.kind, m_opt.P_target, &m_last_solve.e, quick_floor);
   m_res.corrector_iterations += c.iterations;
   if (!c.converged) return std::nullopt;
   m_last_solve.valid = true;
@@ -253,11 +254,12 @@ std::optional<Packing> Engine::solve_extrapolated(const std::vector<const Point*
     p.box.L += w * h[a]->p.box.L;
     p.box.gamma += w * h[a]->p.box.gamma;
   }
-  return correct_at(std::move(p), tau);
+  return correct_at(std::move(p), tau, nullptr, true);
 }
 
 std::optional<Point> Engine::solve_sample(const std::vector<const Point*>& history, double tau) {
-  const auto sp = history.size() < 2 ? solve_at(*history.back(), tau) : solve_extrapolated(history, tau);
+  // Samples are recorded, not decided on: the corrector may stop at the first step without gain.
+  const auto sp = history.size() < 2 ? solve_at(*history.back(), tau, nullptr, true) : solve_extrapolated(history, tau);
   if (!sp || !balanced(*sp)) return std::nullopt;
   return light_point(*sp, tau);
 }

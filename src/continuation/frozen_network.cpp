@@ -201,7 +201,8 @@ double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEva
                                2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes));
 }
 
-CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end) const {
+CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end,
+                                       bool quick_floor) const {
   CorrectorResult res;
   const int n = static_cast<int>(m_dofs.size());
   const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
@@ -239,8 +240,8 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
     if (m < 0.5 * best) {
       best = m;
       stalled = 0;
-    } else if (++stalled >= (m < 1e-13 ? 2 : 4)) {
-      break;  // at the round-off floor (~1e-15 in force units): one step that gains nothing is enough
+    } else if (++stalled >= (m < 1e-14 && quick_floor ? 1 : m < 1e-13 ? 2 : 4)) {
+      break;  // at the round-off floor (~1e-15 in force units)
     }
     const double A = p.box.area();
     Eigen::VectorXd rhs(n + (kind == PathKind::pressure ? 1 : 0));

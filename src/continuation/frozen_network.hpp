@@ -72,7 +72,11 @@ class FrozenNetwork {
   /// Newton on the frozen energy at the box of p (gamma and phi paths), or on (q, ln lambda) with
   /// P = P_t (pressure paths, the symmetric enthalpy Hessian). Updates p; `at_end` (if given)
   /// receives evaluate(p) of the final state, which the corrector has computed anyway.
-  CorrectorResult correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end = nullptr) const;
+  /// It stops at the round-off floor after two steps that gain nothing (next to a fold one is too
+  /// few: the last digits of lambda_min there decide the fold's side), or after one below 1e-14 if
+  /// `quick_floor` (states whose last digits nothing decides, such as grid samples).
+  CorrectorResult correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end = nullptr,
+                          bool quick_floor = false) const;
   /// Tangent d/dtau (tau = gamma for pressure and phi paths, phi for gamma paths).
   Tangent tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
   /// Move p by dtau along the tangent (affine map plus non-affine displacement).
