@@ -48,7 +48,8 @@ struct EngineOptions {
   /// forces are small but there is no stationary point: FIRE meets the Newton hand-over within a
   /// few dozen steps and Newton then crawls (5-10 iterations gaining little each). So Newton gives
   /// up after 3 slow iterations, and FIRE goes on to a 1e-3 tighter hand-over (as after any
-  /// Newton failure); on the N = 6 maps that halves the cost of a jump relaxation.
+  /// Newton failure); on the N = 6 R = 2 map the Newton time of the columns' jump relaxations
+  /// goes from 1.08 s to 0.12 s.
   RelaxOptions relax = jump_relax_options();
   static RelaxOptions jump_relax_options() {
     RelaxOptions r;

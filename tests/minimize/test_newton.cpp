@@ -173,4 +173,38 @@ TEST(Newton, SaddleIsReportedAsNotAMinimum) {
 }
 
 }  // namespace
+TEST(Newton, GivesUpAfterSlowIterationsWhereThereIsNoStationaryPoint) {
+  // The ghost of a saddle-node: U = x^3/3 + eps x has U' = x^2 + eps > 0 everywhere. Newton
+  // halves x while x >> sqrt(eps), then gains less than a factor 2 per iteration near the ghost.
+  const double eps = 1e-6;
+  const HessianObjective ghost = [&](const Eigen::VectorXd& q) {
+    SecondOrderEvaluation e;
+    const double x = q[0];
+    e.energy = x * x * x / 3 + eps * x;
+    e.gradient = Eigen::VectorXd::Constant(1, x * x + eps);
+    e.hessian.resize(1, 1);
+    e.hessian.insert(0, 0) = 2 * x;
+    return e;
+  };
+  NewtonOptions patient, limited;
+  limited.max_slow_iterations = 3;
+  Eigen::VectorXd q1 = Eigen::VectorXd::Constant(1, 1.0), q2 = q1;
+  const NewtonResult crawl = newton_minimize(ghost, q1, patient);
+  const NewtonResult quit = newton_minimize(ghost, q2, limited);
+  EXPECT_FALSE(crawl.converged);
+  EXPECT_FALSE(quit.converged);
+  EXPECT_NE(quit.message.find("no quadratic convergence"), std::string::npos) << quit.message;
+  EXPECT_LT(quit.iterations, crawl.iterations);
+  // Where Newton converges it is unaffected: a quadratic minimum still takes one step.
+  const int n = 4;
+  const Eigen::MatrixXd Q = random_orthogonal(n, 5);
+  Eigen::VectorXd lam(n);
+  lam << 0.5, 1, 3, 8;
+  const Eigen::VectorXd c = Eigen::VectorXd::LinSpaced(n, -1, 1);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  const NewtonResult r = newton_minimize(quadratic(Q * lam.asDiagonal() * Q.transpose(), c), q, limited);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LE(r.iterations, 2);
+}
+
 }  // namespace phigamma
