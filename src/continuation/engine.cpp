@@ -769,22 +769,27 @@ bool Engine::relax_after_jump(Packing& past) {
     set_family(family_of(past));
     Packing corrected = past;
     CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
+    // Another family for the corrected state: kept if its corrector converges from there and
+    // `accept` agrees with the state it ends on, else the current family stays.
+    auto try_family = [&](FrozenNetwork fam, auto&& accept) {
+      Packing again = corrected;
+      const FrozenNetwork previous = *m_fam;
+      set_family(fam);
+      const CorrectorResult c2 = m_fam->correct(again, m_opt.kind, m_opt.P_target);
+      if (c2.converged && accept(again)) {
+        corrected = again;
+        c = c2;
+        return;
+      }
+      set_family(previous);
+    };
     // A rattler that FIRE left touching its cage (overlaps at the force tolerance) is pressed to
     // zero overlap by the corrector: those contacts carry no force; the family is re-derived
     // without them (the particle is a rattler of it).
     if (c.converged) {
       FrozenNetwork without = family_of(corrected);
       if (without.network().terms.size() != m_fam->network().terms.size()) {
-        Packing again = corrected;
-        const FrozenNetwork previous = *m_fam;
-        set_family(without);
-        const CorrectorResult c2 = m_fam->correct(again, m_opt.kind, m_opt.P_target);
-        if (c2.converged) {
-          corrected = again;
-          c = c2;
-        } else {
-          set_family(previous);
-        }
+        try_family(std::move(without), [](const Packing&) { return true; });
       }
     }
     const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
@@ -794,15 +799,9 @@ bool Engine::relax_after_jump(Packing& past) {
       // the crossing is never seen (N = 16, R = 2, P = 1e-3, seed 3: an overlap of 2e-14 grew
       // to 6e-3 on one family). Then the family is re-derived keeping every touching term.
       if (!starts_valid(make_point(corrected))) {
-        Packing again = corrected;
-        const FrozenNetwork previous = *m_fam;
-        set_family(FrozenNetwork::of_state(again, 0.0, m_opt.linear_algebra));
-        if (m_fam->correct(again, m_opt.kind, m_opt.P_target).converged &&
-            m_fam->stability(again, m_opt.kind, m_fam->evaluate(again)) > 0 && starts_valid(make_point(again))) {
-          corrected = again;
-        } else {
-          set_family(previous);
-        }
+        try_family(FrozenNetwork::of_state(corrected, 0.0, m_opt.linear_algebra), [&](const Packing& q) {
+          return m_fam->stability(q, m_opt.kind, m_fam->evaluate(q)) > 0 && starts_valid(make_point(q));
+        });
       }
       past = corrected;
       m_res.message.clear();

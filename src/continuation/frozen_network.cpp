@@ -16,6 +16,17 @@
 #include "model/stress.hpp"
 
 namespace phigamma {
+namespace {
+
+/// Indices of the eigenvalues by increasing magnitude: the first n_zero are the gauge modes.
+std::vector<int> by_magnitude(const Eigen::VectorXd& lam) {
+  std::vector<int> order(lam.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int c) { return std::abs(lam[a]) < std::abs(lam[c]); });
+  return order;
+}
+
+}  // namespace
 
 GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int n_zero) {
   GaugedSolve out;
@@ -28,9 +39,7 @@ GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()));
   const Eigen::VectorXd& lam = es.eigenvalues();
   const int n = static_cast<int>(lam.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int c) { return std::abs(lam[a]) < std::abs(lam[c]); });
+  const std::vector<int> order = by_magnitude(lam);
   std::vector<char> keep(n, 1);
   for (int k = 0; k < std::min(n_zero, n); ++k) keep[order[k]] = 0;
   out.min_eigenvalue = std::numeric_limits<double>::infinity();
@@ -62,9 +71,7 @@ double gauged_min_eigenvalue(const Eigen::MatrixXd& M, int n_zero) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
   const Eigen::VectorXd& lam = es.eigenvalues();
   const int n = static_cast<int>(lam.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int c) { return std::abs(lam[a]) < std::abs(lam[c]); });
+  const std::vector<int> order = by_magnitude(lam);
   double out = std::numeric_limits<double>::infinity();
   for (int k = std::min(n_zero, n); k < n; ++k) out = std::min(out, lam[order[k]]);
   return out;
@@ -166,6 +173,13 @@ void FrozenNetwork::complete(const Packing& p, FrozenEvaluation& e) const {
   e.has_affine = true;
 }
 
+Eigen::MatrixXd FrozenNetwork::translation_gauge(PathKind kind) const {
+  const int n = static_cast<int>(m_dofs.size());
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n + (kind == PathKind::pressure ? 1 : 0), 2);
+  Z.topRows(n) = m_translations;
+  return Z;
+}
+
 Eigen::VectorXd FrozenNetwork::without_translations(const Eigen::VectorXd& v) const {
   return v - m_translations * (m_translations.transpose() * v);
 }
@@ -224,10 +238,7 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   // Without sliders the gauge modes are the two translations, exact null vectors of K (a zero
   // for the scaling unknown of pressure paths): every step is then one LDLT solve.
   const bool translations_only = n_zero == 2 && n > 0;
-  if (translations_only) {
-    zero_modes = Eigen::MatrixXd::Zero(n + (kind == PathKind::pressure ? 1 : 0), 2);
-    zero_modes.topRows(n) = m_translations;
-  }
+  if (translations_only) zero_modes = translation_gauge(kind);
   // The best iterate is kept: next to a fold K is nearly singular, and a Newton step from a state
   // already at the round-off floor can throw it far off.
   // (Only q and the box change here; the evaluation of the best state is redone if it is restored.)
@@ -321,9 +332,7 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
     // The gauge modes are the translations, exact null vectors: one LDLT in their complement,
     // and lambda_min from the eigenvalues alone (no eigenvectors: several times cheaper).
     const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
-    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(K.rows(), 2);
-    Z.topRows(n) = m_translations;
-    x = gauged_solve(K, rhs, Z).col(0);
+    x = gauged_solve(K, rhs, translation_gauge(kind)).col(0);
     t.min_eigenvalue = gauged_min_eigenvalue(K, n_zero);
   } else {
     const GaugedSolve s = gauged_solve(stability_matrix(p, kind, e, e.P), rhs, n_zero);

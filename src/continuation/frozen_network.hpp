@@ -93,6 +93,9 @@ class FrozenNetwork {
   Eigen::MatrixXd stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
                                    double P_target) const;
   Eigen::VectorXd without_translations(const Eigen::VectorXd& v) const;
+  /// The translations as gauge modes of the stability matrix (a zero row for the scaling unknown
+  /// of pressure paths).
+  Eigen::MatrixXd translation_gauge(PathKind kind) const;
   /// The sparse counterpart: H, bordered by (Xi_lambda, U_lambda lambda + 4 P_t A) for pressure paths.
   GaugedSparseMatrix sparse_stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
                                              double P_target) const;
