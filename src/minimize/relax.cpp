@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "minimize/packing_objective.hpp"
+#include "minimize/slides.hpp"
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
 #include "model/terms.hpp"
@@ -64,54 +65,20 @@ bool escape_saddle(Packing& p, NeighbourList& nl, const GradientObjective& f) {
   return true;
 }
 
-/// Along a very flat, slightly tilted valley (a near-zero mode such as a rod sliding on a flank)
-/// FIRE needs ~sqrt(distance / force) time to slide; one expanding line search along the force
-/// covers that distance at once. Returns whether the energy went down.
-bool slide_along_force(Eigen::VectorXd& q, const GradientObjective& f) {
-  Eigen::VectorXd g;
-  const double U0 = f(q, g);
-  const double gn = g.norm();
-  if (!(gn > 0)) return false;
-  const Eigen::VectorXd dir = -g / gn;
-  double best = U0, best_a = 0;
-  for (double a = 1e-7; a < 1.0; a *= 2) {
-    Eigen::VectorXd gt;
-    const double U = f(q + a * dir, gt);
-    if (U < best) {
-      best = U;
-      best_a = a;
-    } else if (best_a > 0) {
-      break;
-    }
-  }
-  if (best_a == 0) return false;
-  q += best_a * dir;
-  return true;
-}
-
-/// FIRE in chunks, with a slide along the force between chunks that did not converge.
-FireResult fire_with_slides(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_m,
-                            const FireOptions& fo) {
-  FireResult total;
-  FireOptions chunk = fo;
-  chunk.max_iterations = std::min<long>(fo.max_iterations, 20000);
-  while (true) {
-    const FireResult fr = fire_minimize(f, q, inv_m, chunk);
-    total.iterations += fr.iterations;
-    total.energy = fr.energy;
-    total.max_force = fr.max_force;
-    total.converged = fr.converged;
-    if (fr.converged || total.iterations >= fo.max_iterations || !std::isfinite(fr.energy)) return total;
-    slide_along_force(q, f);
-  }
-}
-
 RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   RelaxResult res;
   NeighbourList nl;
   const auto gobj = gradient_objective(p, nl);
   const Eigen::VectorXd inv_m = inverse_masses(p);
   const double e_unjammed = opt.unjammed_energy_per_particle * p.N();
+  DenseHessian hessian;
+  if (!use_sparse(LinearAlgebra::automatic, p.n_dof())) {
+    hessian = [&](const Eigen::VectorXd& q) {
+      Packing at = p;
+      at.q = q;
+      return hessian_dense(active_terms(at, nl.pairs(at), true), at.n_dof());
+    };
+  }
 
   // Newton from the current state; a minimum it converges to is taken (true) if `accept` agrees.
   NewtonResult nr;
@@ -137,7 +104,7 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
       // Hand over relative to the contact forces of the current state.
       fo.force_tol = std::max(opt.fire.force_tol, handover * mean_contact_force(p, nl));
     }
-    const FireResult fr = fire_with_slides(gobj, p.q, inv_m, fo);
+    const FireResult fr = fire_with_slides(gobj, p.q, inv_m, fo, hessian);
     res.fire_iterations += fr.iterations;
     res.energy = fr.energy;
     res.max_force = fr.max_force;
@@ -166,7 +133,7 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   // Last resort: FIRE alone to the final tolerance (a state off a minimum, e.g. near a saddle of
   // a barely stable packing, is left by the dynamics, never by Newton).
   fo.force_tol = opt.fire.force_tol;
-  const FireResult fr = fire_with_slides(gobj, p.q, inv_m, fo);
+  const FireResult fr = fire_with_slides(gobj, p.q, inv_m, fo, hessian);
   res.fire_iterations += fr.iterations;
   res.energy = fr.energy;
   res.max_force = fr.max_force;

@@ -150,9 +150,10 @@ TEST(EnsembleCommand, ReferenceRunIsComplete) {
     completed += r.completed;
     events += static_cast<int>(r.path.events.size());
   }
-  // Seed 4 has no start packing (known, see ensemble_n16.json); the others reach P_max.
-  EXPECT_EQ(started, 7);
-  EXPECT_EQ(completed, 7);
+  // Every seed reaches P_max (seed 4's compression stalled before the soft-mode slides of
+  // src/minimize/slides.cpp; a seed without a start packing is in the statistics tests).
+  EXPECT_EQ(started, 8);
+  EXPECT_EQ(completed, 8);
   EXPECT_GT(events, 10);  // the comparisons below cover network changes
   // The finished seeds are kept next to the ensemble file.
   for (const SeedResult& r : seeds) EXPECT_TRUE(fs::exists(seed_file_path(kReference + ".seeds", r.seed)));
@@ -169,7 +170,7 @@ TEST(EnsembleCommand, FamilyPlusRearrangementIsTheModulusAtEveryPressure) {
     }
     if (r.started) EXPECT_EQ(r.G_r[0], 0.0) << "G_r starts at 0 (seed " << r.seed << ")";
   }
-  EXPECT_EQ(checked, 7 * 13);  // every started seed has a value at every grid pressure
+  EXPECT_EQ(checked, 8 * 13);  // every started seed has a value at every grid pressure
   const H5::H5File f = h5::open_file(kReference);
   const Eigen::VectorXd G = h5::read_double_dataset(f, "statistics/G");
   const Eigen::VectorXd Gf = h5::read_double_dataset(f, "statistics/G_f");

@@ -80,7 +80,11 @@ void expect_affine(const Packing& p, const std::string& label) {
               "%.1e\n",
               label.c_str(), c.G_a, c.h, c.rel_fd, c.rel_app, c.max_term_rel);
   EXPECT_GT(c.h, 1e-10);
-  EXPECT_LT(c.rel_fd, 1e-7);
+  // A shear step h moves a position x by h y, rounded to ~eps |x|: the difference quotient
+  // carries a relative round-off ~eps L / h (L the box side), which exceeds 1e-7 when the network
+  // margin forces h below ~1e-8 (N = 16, R = 1.5, P = 1e-6: h = 8.4e-10, measured 1.06e-7).
+  const double L = std::sqrt(p.box.area());
+  EXPECT_LT(c.rel_fd, std::max(1e-7, std::numeric_limits<double>::epsilon() * L / c.h));
   EXPECT_LT(c.rel_app, 1e-12);
   EXPECT_LT(c.max_term_rel, 1e-10);
 }

@@ -185,7 +185,10 @@ TEST_P(GaugedSparseCase, BorderedEnthalpyMatrixEqualsDense) {
     EXPECT_NEAR(g.min_eigenvalue(), d.lam[0], std::max(1e-9 * d.lam[0], 1e-14 * d.lam.cwiseAbs().maxCoeff()));
   const Eigen::MatrixXd b = rhs(n + 1, 2);
   const Eigen::MatrixXd x = g.solve(b), x_ref = dense_solve(d, b - Z * (Z.transpose() * b));
-  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-8 * x_ref.cwiseAbs().maxCoeff());
+  // Both solves carry round-off ~cond eps, as in the unbordered solve above (N = 16, R = 1.5,
+  // P = 1e-7, seed 3: lambda = 3.2e-8 ... 109, and the two differ by 2e-8 relative).
+  const double cond = d.lam.cwiseAbs().maxCoeff() / d.lam.cwiseAbs().minCoeff();
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), std::max(1e-8, 1e-15 * cond) * x_ref.cwiseAbs().maxCoeff());
 }
 
 TEST_P(GaugedSparseCase, NullSpaceOfAHessianWithRattlersHoldsTheirMotions) {

@@ -2,3 +2,4 @@
 phigamma_test(test_minimize_fire test_fire.cpp)
 phigamma_test(test_minimize_newton test_newton.cpp)
 phigamma_test(test_minimize_relax test_relax.cpp)
+phigamma_test(test_minimize_slides test_slides.cpp)

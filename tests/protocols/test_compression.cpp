@@ -55,6 +55,16 @@ TEST(Compression, ConvergesForN16R15Seed2AtHighPressure) {
   if (c.converged) test::expect_valid_compression(16, 1.5, 1e-3, 2);
 }
 
+// Regression test. With src/minimize/relax.cpp of commit c9bb994 this run failed ("FIRE did not
+// converge within 2000000 iterations"): a trial at P ~ 7e-7 has a soft mode (eigenvalue 1.6e-13
+// against 0.05 for the next) that carries the residual force, ~3.4e-13, down a very slightly
+// tilted valley; FIRE lowered U by ~2e-17 per 20 000 iterations and the line search along the
+// full force stopped after a tiny step, held by the stiff modes' residual. It passes with the
+// slide along the soft modes between FIRE chunks (src/minimize/slides.cpp).
+TEST(Compression, CirculoLinesReachLowPressureAlongASoftValleyN6R2Seed7) {
+  test::expect_valid_compression(6, 2.0, 1e-7, 7);
+}
+
 TEST(Compression, DecompressesFromAboveTheTarget) {
   for (double R : {1.0, 2.0}) {
     SCOPED_TRACE("R = " + std::to_string(R));
