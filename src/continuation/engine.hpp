@@ -49,11 +49,15 @@ struct EngineOptions {
   /// few dozen steps and Newton then crawls (5-10 iterations gaining little each). So Newton gives
   /// up after 3 slow iterations, and FIRE goes on to a 1e-3 tighter hand-over (as after any
   /// Newton failure); on the N = 6 R = 2 map the Newton time of the columns' jump relaxations
-  /// goes from 1.08 s to 0.12 s.
+  /// goes from 1.08 s to 0.12 s. No slides along soft modes: on the slow N = 16 paths at
+  /// P = 1e-5 they let jump relaxations end in other minima, and the paths then met a point
+  /// change with |dU| / U = 5e-10 (the polish moved the state by 4e-11 along a soft mode) and an
+  /// instability whose family the checks cannot re-solve 1e-8 before it; not understood yet.
   RelaxOptions relax = jump_relax_options();
   static RelaxOptions jump_relax_options() {
     RelaxOptions r;
     r.newton.max_slow_iterations = 3;
+    r.soft_mode_slides = false;
     return r;
   }
   /// Dense or sparse Hessian solves and eigenvalues (automatic: sparse above kDenseDofLimit).
