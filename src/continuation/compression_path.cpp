@@ -11,7 +11,7 @@ PathResult follow_compression(const Packing& start, const EngineOptions& opt, do
   if (opt.kind != PathKind::gamma) throw std::invalid_argument("follow_compression: needs a gamma path");
   PathResult path = follow_path(start, opt);
   for (int again = 0; again < 20 && !path.completed && path.unjammed; ++again) {
-    const CompressionResult cr = compress_to_pressure(path.final_state, P_rejam);
+    const CompressionResult cr = compress_to_pressure(path.final_state, P_rejam, opt.compression());
     if (!cr.converged) break;
     if (packing_fraction(cr.packing) >= opt.tau_end) {
       path.completed = true;

@@ -700,7 +700,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   } else {
     Packing after = caged.p;
     relax(after, m_opt.relax);
-    if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target).packing;
+    if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target, m_opt.compression()).packing;
     set_family(family_of(after));
     if (!m_fam->correct(after, m_opt.kind, m_opt.P_target).converged) {
       m_res.message = "corrector failed after a rattler was caged";
@@ -745,7 +745,7 @@ bool Engine::relax_after_jump(Packing& past) {
     } else {
       rr = relax(past, m_opt.relax);
       if (rr.converged && m_opt.kind == PathKind::pressure) {
-        const CompressionResult cr = compress_to_pressure(past, m_opt.P_target);
+        const CompressionResult cr = compress_to_pressure(past, m_opt.P_target, m_opt.compression());
         rr.converged = cr.converged;
         rr.jammed = cr.converged;
         rr.message = cr.message;

@@ -9,6 +9,7 @@
 #include "continuation/records.hpp"
 #include "util/linear_algebra.hpp"
 #include "minimize/relax.hpp"
+#include "protocols/compression.hpp"
 #include "model/packing.hpp"
 
 namespace phigamma {
@@ -49,16 +50,25 @@ struct EngineOptions {
   /// few dozen steps and Newton then crawls (5-10 iterations gaining little each). So Newton gives
   /// up after 3 slow iterations, and FIRE goes on to a 1e-3 tighter hand-over (as after any
   /// Newton failure); on the N = 6 R = 2 map the Newton time of the columns' jump relaxations
-  /// goes from 1.08 s to 0.12 s. No slides along soft modes: on the slow N = 16 paths at
-  /// P = 1e-5 they let jump relaxations end in other minima, and the paths then met a point
-  /// change with |dU| / U = 5e-10 (the polish moved the state by 4e-11 along a soft mode) and an
-  /// instability whose family the checks cannot re-solve 1e-8 before it; not understood yet.
+  /// goes from 1.08 s to 0.12 s. No slides along soft modes, here or in the compressions of
+  /// compression() below: on the slow N = 16 paths at P = 1e-5 they let relaxations end in other
+  /// minima (or the same to round-off), and the paths then met a point change with |dU| / U = 5e-10
+  /// (the polish moved the state by 4e-11 along a soft mode), a sample whose recorded P was 1.2e-8
+  /// off P_t, and an instability whose family the checks cannot re-solve 1e-8 before it; not
+  /// understood yet.
   RelaxOptions relax = jump_relax_options();
   static RelaxOptions jump_relax_options() {
     RelaxOptions r;
     r.newton.max_slow_iterations = 3;
     r.soft_mode_slides = false;
     return r;
+  }
+  /// The paper protocol where a path restores P_t or re-jams: its own relaxation (Newton without
+  /// the slow-iteration limit), without the soft-mode slides.
+  static CompressionOptions compression() {
+    CompressionOptions c;
+    c.relax.soft_mode_slides = false;
+    return c;
   }
   /// Dense or sparse Hessian solves and eigenvalues (automatic: sparse above kDenseDofLimit).
   LinearAlgebra linear_algebra = LinearAlgebra::automatic;
