@@ -72,7 +72,7 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   const Eigen::VectorXd inv_m = inverse_masses(p);
   const double e_unjammed = opt.unjammed_energy_per_particle * p.N();
   DenseHessian hessian;
-  if (opt.soft_mode_slides && !use_sparse(LinearAlgebra::automatic, p.n_dof())) {
+  if (opt.soft_mode_slides && p.n_dof() <= kSoftSlideDofLimit) {
     hessian = [&](const Eigen::VectorXd& q) {
       Packing at = p;
       at.q = q;

@@ -23,7 +23,7 @@ struct RelaxOptions {
   /// U/N < 1e-20 the overlaps are ~1e-10 and P ~ 1e-10, far below any target pressure).
   double unjammed_energy_per_particle = 1e-20;
   /// Between FIRE chunks that did not converge, slide along the soft modes first (dense Hessian,
-  /// up to the dense size; src/minimize/slides.hpp), else along the force only.
+  /// up to kSoftSlideDofLimit dofs; src/minimize/slides.hpp), else along the force only.
   bool soft_mode_slides = true;
 };
 

@@ -12,6 +12,11 @@ namespace phigamma {
 /// Dense Hessian of the objective at q (an empty function: not available, e.g. at large N).
 using DenseHessian = std::function<Eigen::MatrixXd(const Eigen::VectorXd& q)>;
 
+/// Largest number of degrees of freedom for which relax() offers the dense Hessian to the slides.
+/// Its eigendecomposition runs once per 20 000 FIRE steps: 0.016 s at 192 dof and 0.11 s at 384
+/// (N = 64 and 128 circulo-lines), against ~0.5-1 s for the chunk; 0.84 s at 768.
+inline constexpr int kSoftSlideDofLimit = 400;
+
 /// Along a very flat, slightly tilted valley (a near-zero mode such as a rod sliding on a flank)
 /// FIRE needs ~sqrt(distance / force) time to slide; one expanding line search along the force
 /// covers that distance at once. Returns whether the energy went down.
