@@ -35,6 +35,12 @@ PseudoInverseSolve pseudo_inverse_solve(const Eigen::MatrixXd& H, const Eigen::V
 
 namespace {
 
+/// Round-off floor of a gradient evaluated at q with Hessian H: eps max |q| max |H_ii|.
+double gradient_floor(const Eigen::VectorXd& q, const Eigen::SparseMatrix<double>& H) {
+  if (q.size() == 0) return 0.0;
+  return std::numeric_limits<double>::epsilon() * q.cwiseAbs().maxCoeff() * H.diagonal().cwiseAbs().maxCoeff();
+}
+
 struct Step {
   Eigen::VectorXd dq;
   bool is_minimum = true;
@@ -145,7 +151,10 @@ NewtonResult newton_minimize(const HessianObjective& f, Eigen::VectorXd& q, cons
       return res;
     }
     if (!accepted) {
-      res.converged = res.max_force < opt.force_tol;
+      // No step lowers |grad U| any more: at the round-off floor of the gradient, the change a
+      // one-ulp move of the coordinates makes, ~eps max |q| max |H_ii| (N = 64 circulo-lines,
+      // box side ~10: 1.3e-14 measured, above force_tol), the state is as balanced as it can be.
+      res.converged = res.max_force < std::max(opt.force_tol, gradient_floor(q, e.hessian));
       res.message = res.converged ? "" : "stagnated at the round-off floor or off a minimum";
       res.is_minimum = newton_step(e, opt).is_minimum;
       return res;

@@ -152,6 +152,27 @@ TEST(Newton, QuadraticMinimumInOneStep) {
   EXPECT_LT((q - c).cwiseAbs().maxCoeff(), 1e-13);
 }
 
+// U = (q - c)^2 / 2 whose gradient carries a "round-off" of +-5e-14 (its sign that of q - c), so
+// that |grad U| >= 5e-14 everywhere: Newton cannot get below it. It counts as converged where that is below the floor eps |q| max |H_ii| of the
+// coordinates (|q| ~ 1e3: 2.2e-13), and not where the coordinates are ~1 (floor 2.2e-16).
+TEST(Newton, ConvergesAtTheRoundOffFloorOfTheCoordinates) {
+  for (const double c : {1000.1, 1.1}) {
+    SCOPED_TRACE("c = " + std::to_string(c));
+    const HessianObjective f = [c](const Eigen::VectorXd& q) {
+      SecondOrderEvaluation e;
+      e.energy = 0.5 * (q[0] - c) * (q[0] - c);
+      e.gradient = Eigen::VectorXd::Constant(1, (q[0] - c) + (q[0] >= c ? 5e-14 : -5e-14));
+      e.hessian.resize(1, 1);
+      e.hessian.insert(0, 0) = 1.0;
+      return e;
+    };
+    Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 0.3);
+    const NewtonResult r = newton_minimize(f, q, NewtonOptions{});
+    EXPECT_NEAR(q[0], c, 1e-12);
+    EXPECT_EQ(r.converged, c > 100) << r.message << " (max |g| " << r.max_force << ")";
+  }
+}
+
 TEST(Newton, SaddleIsReportedAsNotAMinimum) {
   // Eigenvalues (1, -1, 2) in a rotated basis: Newton jumps onto the saddle point c, where the
   // gradient vanishes; the result must say it is not a minimum.
