@@ -8,26 +8,53 @@
 
 namespace phigamma {
 
+namespace {
+
+/// Expanding line search from q (energy U0) along the unit direction dir: a = 1e-7, growing by
+/// `factor` while below 1, until the energy rises after having fallen; with `refine`, then the
+/// vertex of the parabola through the last two downhill points and the first uphill one, if it is
+/// lower still. Moves q to the lowest point found; returns whether the energy went down.
+bool expanding_search(Eigen::VectorXd& q, const GradientObjective& f, const Eigen::VectorXd& dir, double U0,
+                      double factor, bool refine) {
+  Eigen::VectorXd gt;
+  double a_prev = 0, U_prev = U0, best_a = 0, best = U0, a_up = 0, U_up = 0;
+  for (double a = 1e-7; a < 1.0; a *= factor) {
+    const double U = f(q + a * dir, gt);
+    if (U < best) {
+      a_prev = best_a;
+      U_prev = best;
+      best_a = a;
+      best = U;
+    } else if (best_a > 0) {
+      a_up = a;
+      U_up = U;
+      break;
+    }
+  }
+  if (best_a == 0) return false;
+  if (refine && a_up > 0) {
+    const double d1 = (best - U_prev) / (best_a - a_prev), d2 = (U_up - best) / (a_up - best_a);
+    const double curv = (d2 - d1) / (a_up - a_prev);
+    if (curv > 0) {
+      const double a_v = 0.5 * (a_prev + best_a) - d1 / (2 * curv);
+      if (a_v > a_prev && a_v < a_up) {
+        const double U = f(q + a_v * dir, gt);
+        if (U < best) best_a = a_v;
+      }
+    }
+  }
+  q += best_a * dir;
+  return true;
+}
+
+}  // namespace
+
 bool slide_along_force(Eigen::VectorXd& q, const GradientObjective& f) {
   Eigen::VectorXd g;
   const double U0 = f(q, g);
   const double gn = g.norm();
   if (!(gn > 0)) return false;
-  const Eigen::VectorXd dir = -g / gn;
-  double best = U0, best_a = 0;
-  for (double a = 1e-7; a < 1.0; a *= 2) {
-    Eigen::VectorXd gt;
-    const double U = f(q + a * dir, gt);
-    if (U < best) {
-      best = U;
-      best_a = a;
-    } else if (best_a > 0) {
-      break;
-    }
-  }
-  if (best_a == 0) return false;
-  q += best_a * dir;
-  return true;
+  return expanding_search(q, f, -g / gn, U0, 2.0, false);
 }
 
 bool slide_along_soft_modes(Eigen::VectorXd& q, const GradientObjective& f, const Eigen::MatrixXd& H,
@@ -43,41 +70,7 @@ bool slide_along_soft_modes(Eigen::VectorXd& q, const GradientObjective& f, cons
   }
   const double dn = dir.norm();
   if (!(dn > 0)) return false;
-  dir /= dn;
-  // Expanding search: (a_prev, U_prev) and (best_a, best) are the last two downhill points,
-  // (a_up, U_up) the first uphill one after them.
-  Eigen::VectorXd gt;
-  double a_prev = 0, U_prev = U0, best_a = 0, best = U0, a_up = 0, U_up = 0;
-  for (double a = 1e-7; a < 1.0; a *= 1.5) {
-    const double U = f(q + a * dir, gt);
-    if (U < best) {
-      a_prev = best_a;
-      U_prev = best;
-      best_a = a;
-      best = U;
-    } else if (best_a > 0) {
-      a_up = a;
-      U_up = U;
-      break;
-    }
-  }
-  if (best_a == 0) return false;
-  if (a_up > 0) {  // vertex of the parabola through the three points, if it is lower still
-    const double d1 = (best - U_prev) / (best_a - a_prev), d2 = (U_up - best) / (a_up - best_a);
-    const double curv = (d2 - d1) / (a_up - a_prev);
-    if (curv > 0) {
-      const double a_v = 0.5 * (a_prev + best_a) - d1 / (2 * curv);
-      if (a_v > a_prev && a_v < a_up) {
-        const double U = f(q + a_v * dir, gt);
-        if (U < best) {
-          best = U;
-          best_a = a_v;
-        }
-      }
-    }
-  }
-  q += best_a * dir;
-  return true;
+  return expanding_search(q, f, dir / dn, U0, 1.5, true);
 }
 
 FireResult fire_with_slides(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_m,
