@@ -400,8 +400,10 @@ def draw_map(ax, cax, m, decades=6.0):
                 fam = m["family"].T if m["family"] is not None else np.zeros(Pt.shape, int)
                 for f in np.unique(fam[positive]):
                     region = positive & (fam == f)
-                    if region.sum() > 3:
-                        ax.contour(gamma, phi, np.ma.masked_where(~region, logP), levels=lev,
+                    # Only the levels this family's cells reach (matplotlib warns on none).
+                    inside = lev[(lev > logP[region].min()) & (lev < logP[region].max())]
+                    if region.sum() > 3 and len(inside):
+                        ax.contour(gamma, phi, np.ma.masked_where(~region, logP), levels=inside,
                                    colors="0.1", linewidths=0.55, linestyles="solid", alpha=0.7,
                                    zorder=1)
                 cbar.add_lines(10.0 ** lev, colors=["k"] * len(lev), linewidths=0.6)
