@@ -349,7 +349,7 @@ Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
   s.P = e.P;
   s.U = e.U;
   s.Sigma = e.Sigma;
-  s.contacts = count_contacts(fam.network(), pt.p.shape).constraints;
+  s.contacts = fam.constraints();
   s.rattlers = fam.floppy().n_rattlers;
   s.G = s.G_affine = s.G_nonaffine = s.G1 = s.G2 = s.G3 = kNaN;
   s.dphi_dgamma_P = s.curvature = kNaN;

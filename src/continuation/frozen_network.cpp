@@ -104,7 +104,9 @@ Eigen::MatrixXd projected(const Eigen::MatrixXd& H, const Eigen::MatrixXd& T) {
 }  // namespace
 
 FrozenNetwork::FrozenNetwork(const Packing& p, Network backbone, FloppyParticles floppy, LinearAlgebra la)
-    : m_network(std::move(backbone)), m_floppy(std::move(floppy)) {
+    : m_network(std::move(backbone)),
+      m_constraints(count_contacts(m_network, p.shape).constraints),
+      m_floppy(std::move(floppy)) {
   m_dofs = non_rattler_dofs(p, m_floppy);
   const int n = static_cast<int>(m_dofs.size());
   m_sparse = n > 0 && use_sparse(la, n, m_floppy.extra_zero_modes);

@@ -63,6 +63,8 @@ class FrozenNetwork {
   static constexpr double kForceFreeOverlap = 1e-8;
 
   const Network& network() const { return m_network; }
+  /// count_contacts(network(), shape).constraints, counted once.
+  int constraints() const { return m_constraints; }
   const FloppyParticles& floppy() const { return m_floppy; }
   const std::vector<int>& free_dofs() const { return m_dofs; }
   /// Whether the solves use the sparse path (mechanics/gauged_sparse) instead of dense ones.
@@ -100,6 +102,7 @@ class FrozenNetwork {
   GaugedSparseMatrix sparse_stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
                                              double P_target) const;
   Network m_network;
+  int m_constraints = 0;
   FloppyParticles m_floppy;
   std::vector<int> m_dofs;
   Eigen::MatrixXd m_translations;  ///< n_free x 2, orthonormal

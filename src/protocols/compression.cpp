@@ -65,9 +65,16 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
       return res;
     }
     if (!ok) {
-      res.packing = cur;
-      res.pressure = P_cur;
-      return res;
+      if (res.failed_relaxations >= opt.max_failed_relaxations) {
+        res.packing = cur;
+        res.pressure = P_cur;
+        return res;
+      }
+      ++res.failed_relaxations;
+      res.message.clear();
+      step *= 0.5;
+      ++res.halvings;
+      continue;
     }
     if (on_far_side(P_trial) && std::abs(P_trial - P_t) >= opt.pressure_tol * P_t) {
       step *= 0.5;

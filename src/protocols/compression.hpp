@@ -15,6 +15,10 @@ struct CompressionOptions {
   double dphi_over_phi = 2e-3;  ///< affine compression step Delta phi / phi (paper: 2e-3)
   double pressure_tol = 1e-5;   ///< stop at |P - P_t| / P_t < pressure_tol (paper: 1e-5)
   long max_steps = 1'000'000;   ///< compression trials before giving up
+  /// A trial whose relaxation fails (FIRE stalls in a very soft state just short of or past
+  /// jamming) is discarded like an overshoot, the step halved; the compression fails at the
+  /// (max_failed_relaxations + 1)-th such trial.
+  int max_failed_relaxations = 3;
   RelaxOptions relax;
 };
 
@@ -24,7 +28,8 @@ struct CompressionResult {
   double pressure = 0;       ///< P of the returned packing
   double target = 0;
   long steps = 0;            ///< compression trials (accepted + rejected)
-  long halvings = 0;         ///< overshoots (step halved)
+  long halvings = 0;         ///< overshoots and failed relaxations (step halved)
+  int failed_relaxations = 0;  ///< trials discarded because their relaxation failed
   long fire_iterations = 0;
   long newton_iterations = 0;
   double max_force = 0;      ///< max |force/torque component| of the returned packing
@@ -35,8 +40,8 @@ struct CompressionResult {
 using CompressionObserver = std::function<bool(long, double, double)>;
 
 /// Compress (or decompress, if it starts above the target) in affine steps of Delta phi / phi,
-/// relaxing (FIRE + Newton) after each; on overshoot return to the previous state and halve the
-/// step; stop at |P - P_t| / P_t < tol. Refuses (converged = false) a packing with crossed cores.
+/// relaxing (FIRE + Newton) after each; on overshoot (or a failed relaxation, see
+/// CompressionOptions) return to the previous state and halve the step; stop at |P - P_t| / P_t < tol. Refuses (converged = false) a packing with crossed cores.
 /// Throws std::invalid_argument for P_t <= 0.
 CompressionResult compress_to_pressure(const Packing& start, double target_pressure,
                                        const CompressionOptions& opt = {},

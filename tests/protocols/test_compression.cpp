@@ -65,6 +65,34 @@ TEST(Compression, CirculoLinesReachLowPressureAlongASoftValleyN6R2Seed7) {
   test::expect_valid_compression(6, 2.0, 1e-7, 7);
 }
 
+// A trial whose relaxation fails is discarded like an overshoot (step halved), up to
+// max_failed_relaxations times. Made to happen here by a FIRE budget of 30 iterations, which the
+// larger trials of this run (N = 6, R = 2, seed 3, 1e-5 -> 1e-3 in steps of 1e-2) exceed and the
+// halved ones do not. (N = 64, R = 2 at P = 1e-7: seeds 11 and 19 of the counting ensemble jam
+// this way; their compressions failed at a trial just short of jamming, P ~ 0.9 P_t.)
+TEST(Compression, DiscardsATrialWhoseRelaxationFailsAndHalvesTheStep) {
+  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
+  ASSERT_TRUE(start.converged) << start.message;
+  CompressionOptions o;
+  o.relax.fire.max_iterations = 30;
+  o.dphi_over_phi = 1e-2;
+  o.max_failed_relaxations = 0;
+  const CompressionResult strict = compress_to_pressure(start.packing, 1e-3, o);
+  EXPECT_FALSE(strict.converged);
+  EXPECT_NE(strict.message.find("FIRE did not converge"), std::string::npos) << strict.message;
+  EXPECT_EQ(strict.failed_relaxations, 0);
+  o.max_failed_relaxations = 3;
+  const CompressionResult lenient = compress_to_pressure(start.packing, 1e-3, o);
+  ASSERT_TRUE(lenient.converged) << lenient.message;
+  EXPECT_GE(lenient.failed_relaxations, 1);
+  EXPECT_LE(lenient.failed_relaxations, 3);
+  EXPECT_GE(lenient.halvings, lenient.failed_relaxations);
+  EXPECT_TRUE(lenient.message.empty()) << lenient.message;
+  EXPECT_LT(std::abs(lenient.pressure - 1e-3), 1e-5 * 1e-3);
+  EXPECT_LT(test::max_residual(lenient.packing), 1e-13);
+  EXPECT_NEAR(pressure_of(lenient.packing), lenient.pressure, 1e-12 * lenient.pressure);
+}
+
 TEST(Compression, DecompressesFromAboveTheTarget) {
   for (double R : {1.0, 2.0}) {
     SCOPED_TRACE("R = " + std::to_string(R));
