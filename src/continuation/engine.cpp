@@ -27,6 +27,7 @@ namespace phigamma {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Weight of node a in the Lagrange polynomial through the nodes t[0..n) at x.
 double lagrange_weight(const double* t, std::size_t n, std::size_t a, double x) {
@@ -52,7 +53,8 @@ TestKey key_of(const TestFunction& f) {
 }
 
 /// Tolerance below which a test function counts as crossed (round-off of distances ~1e-15).
-double crossing_eps(const TestFunction& f) { return f.kind == EventKind::instability ? 1e-12 : 1e-14; }
+constexpr double kInstabilityEps = 1e-12;
+double crossing_eps(const TestFunction& f) { return f.kind == EventKind::instability ? kInstabilityEps : 1e-14; }
 
 /// The true energy (all contacts, not a frozen network) at p, rattlers aside: max |force| and
 /// the largest contact force |V'| (no contact: infinite force), and P.
@@ -159,8 +161,9 @@ class Engine {
   }
   // --- records
   Sample sample(const Point& pt, const FrozenNetwork& fam);
-  void add_sample(FamilyRecord& f, const Point& pt) {
-    f.samples.push_back(sample(pt, *m_fam));
+  void add_sample(FamilyRecord& f, const Point& pt) { add_sample(f, pt, sample(pt, *m_fam)); }
+  void add_sample(FamilyRecord& f, const Point& pt, Sample s) {
+    f.samples.push_back(std::move(s));
     if (m_opt.keep_sample_states) f.sample_states.push_back(pt.p);
   }
   void begin_family(const Point& pt, int start_event);
@@ -196,6 +199,24 @@ class Engine {
       if (f.kind == EventKind::instability) return f.value;
     }
     return kNaN;
+  }
+  /// Distance in tau from pt to the zero of lambda_min, extrapolated from the previous accepted
+  /// state (near a fold lambda_min^2 falls linearly); infinite unless lambda_min falls.
+  double lambda_zero_distance(const Point& pt) const {
+    const double lam = instability_value(pt);
+    if (!(std::isfinite(m_prev_lambda) && lam > 0 && m_prev_lambda > lam)) return kInf;
+    return std::abs(pt.tau - m_prev_tau) * lam * lam / (m_prev_lambda * m_prev_lambda - lam * lam);
+  }
+  /// Is a state inside the step (cur, nxt] with lambda_min `lam` unstable while both ends are
+  /// stable? A network with a soft (near-quartic) mode has, besides the path's minimum, a mirror
+  /// minimum and the saddle between them, all with the same contacts; from a long step the
+  /// corrector can converge on either (N = 16, R = 2, P = 1e-6, seed 4: a 9e-3 step in gamma
+  /// ended on the mirror minimum, the event located inside it on the saddle, lambda_min
+  /// -2.5e-7 against +5e-7). The step is then retried shorter. NaN (not computed) is not.
+  bool left_branch(const Point& cur, double lam, const Point& nxt) const {
+    return lam < -kInstabilityEps &&
+           instability_value(cur) > 0 && instability_value(nxt) > 0 &&
+           std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
   }
 
   EngineOptions m_opt;
@@ -580,11 +601,7 @@ double Engine::step_limit(const Point& pt) const {
   // The instability function has no rate: near a fold lambda_min^2 falls linearly, so extrapolate
   // it from the previous accepted state and stay within half the distance to its zero (else a
   // long step can jump over the fold onto the unstable branch).
-  const double lam = instability_value(pt);
-  if (std::isfinite(m_prev_lambda) && lam > 0 && m_prev_lambda > lam) {
-    const double dist = std::abs(pt.tau - m_prev_tau) * lam * lam / (m_prev_lambda * m_prev_lambda - lam * lam);
-    h = std::min(h, std::max(0.5 * dist, 1e-9));
-  }
+  if (const double dist = lambda_zero_distance(pt); std::isfinite(dist)) h = std::min(h, std::max(0.5 * dist, 1e-9));
   return std::max(h, 10 * m_opt.min_step);
 }
 
@@ -1109,14 +1126,8 @@ PathResult Engine::run(const Packing& start) {
       no_grow = 4;
       // Near a fold (saddle-node) of the family lambda_min^2 is linear in tau: extrapolate from
       // the last two accepted states; if the fold is closer than the failing step, it ends here.
-      const double lam = instability_value(cur);
-      bool fold = h < m_opt.min_step;
-      if (std::isfinite(m_prev_lambda) && m_prev_lambda > lam && lam > 0) {
-        const double tau_fold = cur.tau + m_dir * std::abs(cur.tau - m_prev_tau) * lam * lam /
-                                              (m_prev_lambda * m_prev_lambda - lam * lam);
-        fold |= std::abs(tau_fold - cur.tau) < std::max(2.0 * std::abs(target - cur.tau), 1e-9) &&
-                std::abs(tau_fold - cur.tau) < 1e-6;
-      }
+      const double dist = lambda_zero_distance(cur);
+      const bool fold = h < m_opt.min_step || (dist < std::max(2.0 * std::abs(target - cur.tau), 1e-9) && dist < 1e-6);
       if (!fold) continue;
       // Locate the fold to locate_tol; events between cur and the fold come first (below).
       nxt = locate_fold(cur, target);
@@ -1142,6 +1153,20 @@ PathResult Engine::run(const Packing& start) {
                  std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
         dip = true;
       }
+    }
+    // lambda_min changes sign continuously: a crossing must have been approached (its zero
+    // extrapolated to within two steps), else nxt is on another branch of the network (see
+    // left_branch: the saddle between mirror minima has lambda_min ~ -lambda_min / 2 of theirs)
+    // and the step is retried shorter, down to 1e3 locate_tol.
+    const bool lambda_crossed = std::any_of(crossed.begin(), crossed.end(), [](const TestFunction* f) {
+      return f->kind == EventKind::instability;
+    });
+    if (lambda_crossed && !at_fold && lambda_zero_distance(cur) > 2 * std::abs(nxt.tau - cur.tau) &&
+        std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
+      ++m_res.rejected_steps;
+      h = 0.5 * std::abs(target - cur.tau);
+      no_grow = 4;
+      continue;
     }
     if (crossed.empty() && dip && !at_fold) {
       ++m_res.rejected_steps;
@@ -1184,10 +1209,18 @@ PathResult Engine::run(const Packing& start) {
         taus.clear();  // nothing left to solve
       }
       inside.reserve(taus.size());  // the history points into it
+      std::vector<Sample> inside_samples;
       std::vector<const Point*> history{&cur};
       for (double tau : taus) {
         std::optional<Point> sp = solve_sample(history, tau);
         if (!sp) {
+          clean = false;
+          break;
+        }
+        inside_samples.push_back(sample(*sp, *m_fam));
+        // Where the detail gives lambda_min, a sample unstable between two stable ends was
+        // solved onto another branch of the network (see left_branch).
+        if (left_branch(cur, inside_samples.back().min_eigenvalue, nxt)) {
           clean = false;
           break;
         }
@@ -1200,7 +1233,7 @@ PathResult Engine::run(const Packing& start) {
         no_grow = 4;
         continue;
       }
-      for (const Point& sp : inside) record_sample(sp);
+      for (std::size_t k = 0; k < inside.size(); ++k) add_sample(m_res.families.back(), inside[k], std::move(inside_samples[k]));
       next_sample += inside.size();
       while (next_sample < samples.size() && m_dir * (samples[next_sample] - nxt.tau) <= 1e-14) {
         record_sample(nxt);
@@ -1252,6 +1285,12 @@ PathResult Engine::run(const Packing& start) {
       continue;
     }
     Point ev = ps ? make_point(std::move(*ps)) : cur;
+    if (!at_fold && left_branch(cur, instability_value(ev), nxt)) {
+      ++m_res.rejected_steps;
+      h = 0.5 * std::abs(target - cur.tau);
+      no_grow = 4;
+      continue;
+    }
     // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps.
     // One that no longer fits there was caged before the event: that comes first.
     if (!relax_rattlers(ev)) {

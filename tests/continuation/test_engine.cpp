@@ -173,5 +173,62 @@ INSTANTIATE_TEST_SUITE_P(Engine, Unjamming, ::testing::Values(UnjamCase{1.0, 1},
                                   std::to_string(info.param.seed);
                          });
 
+// ---- A network with mirror minima. Besides the path's minimum it has, with the same contacts, a
+// mirror minimum and the saddle between them. Regression test: the engine's first step from this
+// state (9e-3 in gamma) converged on the mirror minimum, the contact event it then located
+// inside the step was on the saddle (lambda_min -2.5e-7), and the path recorded spurious events
+// (the first at gamma = 0.014382) and unstable samples. Followed with 1e-4 steps, the family
+// meets no event up to gamma = 0.02.
+
+// The state after the jump change at gamma = 0.010843 of the pressure path of N = 16, R = 2,
+// P = 1e-6, seed 4 (hexadecimal, exact). Its network (63 terms, no rattlers) has a soft mode,
+// lambda_min = 5.2e-7 against ~1e-3 for the other families of the path.
+Packing mirror_minima_state() {
+  Packing p;
+  p.shape = Shape::circulo_line;
+  p.aspect_ratio = 2.0;
+  p.box.L = 0x1.b7af51a289f3ap+2;
+  p.box.gamma = 0x1.635624b47b6dbp-7;
+  p.sigma.resize(16);
+  p.sigma << 1, 1, 1, 1, 1, 1, 1, 1, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4;
+  p.half_length = 0.5 * (p.aspect_ratio - 1.0) * p.sigma;
+  p.q.resize(48);
+  p.q <<
+      0x1.9643001021f62p+2, 0x1.9030565cdabb9p+2, 0x1.07b424bb59013p-1, 0x1.376d90d6012e3p+0,
+      0x1.c3d456248f9d7p+2, 0x1.89a6f44a20331p+1, 0x1.4981902e0dbd7p+2, 0x1.2ec5c7de46f3cp+2,
+      0x1.0d639089991c6p-1, 0x1.7a535145d37b4p+1, 0x1.065b83ba0c10ep+0, -0x1.4ec6bc4936deap+1,
+      0x1.ef4cd2c1c5dcap+2, 0x1.ea5db170a658fp+0, -0x1.09924fd0e384cp+1, 0x1.1873fe9474045p+2,
+      0x1.ad5b16f525308p+0, 0x1.95ffe26ec88b5p+0, 0x1.329266b21554ap+1, 0x1.2e40cd476d6cbp+2,
+      0x1.f2ea94396bfb1p+0, 0x1.d63b0f50ab523p+0, 0x1.99883db98329cp+0, 0x1.111abe410e461p+0,
+      0x1.8bb725f2804ffp+2, 0x1.2998b731d25bap+1, 0x1.d5788efc67dfdp+1, 0x1.996ee713f058cp+1,
+      -0x1.c611f03dd79eep-3, 0x1.0d63daf7220aap-1, 0x1.075f6167f9702p+2, 0x1.612d55bc76519p+2,
+      -0x1.4ec6d2260bd59p+1, 0x1.b85371f9f2956p+1, 0x1.8f41b3d52f542p+1, -0x1.eb570ecc707e1p+0,
+      0x1.5fd2c2ba3a218p+0, 0x1.cf69340d45e97p+1, 0x1.46b109a8eb782p+1, 0x1.6516296c4fc74p+2,
+      0x1.cbf4cb674b5bcp+1, -0x1.4ec6d69b3f876p+1, 0x1.75af93acc1f7ep+2, 0x1.200fc88591e01p-1,
+      0x1.c5c9720171f6fp+1, 0x1.de73b2519a0fbp+2, 0x1.60cce32ee5b47p+2, 0x1.07b465fa5f636p-1;
+  return p;
+}
+
+TEST(Engine, StaysOnTheMinimumOfANetworkWithMirrorMinima) {
+  const Packing start = mirror_minima_state();
+  EngineOptions o = test::path_options(PathKind::pressure, 1e-6, 0.02, {0.0125, 0.015, 0.0175}, SampleDetail::moduli);
+  const PathResult r = follow_path(start, o);
+  o.max_step = 1e-4;
+  const PathResult fine = follow_path(start, o);
+  ASSERT_TRUE(fine.completed) << fine.message;
+  ASSERT_TRUE(fine.events.empty()) << "the reference path itself meets an event";
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_TRUE(r.events.empty()) << r.events.size() << " events, the first at gamma " << r.events.front().tau;
+  ASSERT_EQ(r.families.size(), 1u);
+  for (const Sample& s : r.families.front().samples) {
+    EXPECT_GT(s.min_eigenvalue, 0.0) << "gamma " << s.gamma;
+  }
+  // The same minimum at the end: the steps differ, so to the corrector's precision.
+  const double dq = (r.final_state.q - fine.final_state.q).cwiseAbs().maxCoeff();
+  std::printf("[ measured ] mirror minima: %ld steps (%ld rejected) vs %ld, max |dq| at the end %.1e\n", r.steps,
+              r.rejected_steps, fine.steps, dq);
+  EXPECT_LT(dq, 1e-8);
+}
+
 }  // namespace
 }  // namespace phigamma
