@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "model/affine.hpp"
@@ -12,6 +13,9 @@
 #include "model/terms.hpp"
 
 namespace phigamma {
+namespace {
+constexpr double kSmallestStep = 1e-15;  ///< Delta phi / phi below which the step is not halved further
+}  // namespace
 
 double pressure_of(const Packing& p) {
   return pressure(active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false), p.box);
@@ -40,12 +44,30 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
     return res;
   }
   // Compress while below the target; if the start is above it, decompress with the mirror rule.
-  const double direction = P_cur <= P_t ? 1.0 : -1.0;
+  double direction = P_cur <= P_t ? 1.0 : -1.0;
   double step = opt.dphi_over_phi;
   auto on_far_side = [&](double P) { return direction > 0 ? P > P_t : P < P_t; };
   double max_force_cur = res.max_force;
+  struct Trial {
+    Packing packing;
+    double P, max_force;
+  };
+  std::optional<Trial> far;  // the last trial on the far side of the target since the last turn
   while (std::abs(P_cur - P_t) >= opt.pressure_tol * P_t) {
-    if (res.steps >= opt.max_steps || step < 1e-15) {
+    if (step < kSmallestStep && far && res.turns < opt.max_turns) {
+      // Every trial, however small, lands on the far side: the state's family ends (a fold)
+      // between it and the target, and the far side is another family or unjammed. Go on from
+      // the far side's state, the other way.
+      cur = std::move(far->packing);
+      P_cur = far->P;
+      max_force_cur = far->max_force;
+      far.reset();
+      direction = -direction;
+      step = opt.dphi_over_phi;
+      ++res.turns;
+      continue;
+    }
+    if (res.steps >= opt.max_steps || step < kSmallestStep) {
       char buf[128];
       std::snprintf(buf, sizeof buf, "compression did not reach the target pressure (step %.3g, P = %.6g)",
                     step, P_cur);
@@ -77,6 +99,7 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
       continue;
     }
     if (on_far_side(P_trial) && std::abs(P_trial - P_t) >= opt.pressure_tol * P_t) {
+      far = Trial{std::move(trial), P_trial, res.max_force};
       step *= 0.5;
       ++res.halvings;
       continue;

@@ -19,6 +19,11 @@ struct CompressionOptions {
   /// jamming) is discarded like an overshoot, the step halved; the compression fails at the
   /// (max_failed_relaxations + 1)-th such trial.
   int max_failed_relaxations = 3;
+  /// Where halving reaches Delta phi / phi < 1e-15 with every trial on the far side of the target
+  /// (the family ends in a fold before P_t: past it the packing unjams, or jumps to another
+  /// family), the protocol goes on from the last far-side state in the other direction, at most
+  /// max_turns times; without a turn it fails there.
+  int max_turns = 4;
   RelaxOptions relax;
 };
 
@@ -30,6 +35,7 @@ struct CompressionResult {
   long steps = 0;            ///< compression trials (accepted + rejected)
   long halvings = 0;         ///< overshoots and failed relaxations (step halved)
   int failed_relaxations = 0;  ///< trials discarded because their relaxation failed
+  int turns = 0;               ///< reversals of the direction (see CompressionOptions::max_turns)
   long fire_iterations = 0;
   long newton_iterations = 0;
   double max_force = 0;      ///< max |force/torque component| of the returned packing
@@ -41,7 +47,9 @@ using CompressionObserver = std::function<bool(long, double, double)>;
 
 /// Compress (or decompress, if it starts above the target) in affine steps of Delta phi / phi,
 /// relaxing (FIRE + Newton) after each; on overshoot (or a failed relaxation, see
-/// CompressionOptions) return to the previous state and halve the step; stop at |P - P_t| / P_t < tol. Refuses (converged = false) a packing with crossed cores.
+/// CompressionOptions) return to the previous state and halve the step, turning round where the
+/// family ends before the target (CompressionOptions::max_turns); stop at |P - P_t| / P_t < tol.
+/// Refuses (converged = false) a packing with crossed cores.
 /// Throws std::invalid_argument for P_t <= 0.
 CompressionResult compress_to_pressure(const Packing& start, double target_pressure,
                                        const CompressionOptions& opt = {},

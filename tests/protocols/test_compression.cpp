@@ -93,6 +93,50 @@ TEST(Compression, DiscardsATrialWhoseRelaxationFailsAndHalvesTheStep) {
   EXPECT_NEAR(pressure_of(lenient.packing), lenient.pressure, 1e-12 * lenient.pressure);
 }
 
+// A state whose family ends just below it: N = 16, R = 2 at P = 1.0002e-3, where the compression
+// after a jump change of the pressure path of seed 4 (jammed at P = 1e-3) stopped, 41 halvings
+// down to Delta phi / phi = 9e-16. Every decompression trial, however small, rearranges to
+// P < 1e-3 (hexadecimal, exact).
+Packing fold_above_target_state() {
+  Packing p;
+  p.shape = Shape::circulo_line;
+  p.aspect_ratio = 2.0;
+  p.box.L = 0x1.b77f13d21832cp+2;
+  p.box.gamma = 0x1.969a0062a7ec3p-6;
+  p.sigma.resize(16);
+  p.sigma << 1, 1, 1, 1, 1, 1, 1, 1, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4;
+  p.half_length = 0.5 * (p.aspect_ratio - 1.0) * p.sigma;
+  p.q.resize(48);
+  p.q <<
+      0x1.9b5081ccc8629p+2, 0x1.8e0cba6db8ff8p+2, 0x1.0448c996afap-1, 0x1.4fad7cc4c9a0dp+0,
+      0x1.c2c62d0f2866fp+2, 0x1.9264872697aeap+1, 0x1.5021c7f7dde11p+2, 0x1.3135ce934b1f7p+2,
+      0x1.13378d6147c8bp-1, 0x1.78913c77ec1afp+1, 0x1.0b36cbb1e0103p+0, -0x1.4ce82c842f7cbp+1,
+      0x1.eec32a2bff119p+2, 0x1.e9230bd23e6cfp+0, -0x1.1487328d3fc7dp+1, 0x1.18bd33b542a24p+2,
+      0x1.b55a14b4530fap+0, 0x1.884fb042448e9p+0, 0x1.3e5bb07f89ae9p+1, 0x1.2c3af20782c46p+2,
+      0x1.e13bfc4f795a6p+0, 0x1.d9cd7331cf3a1p+0, 0x1.972855aa01983p+0, 0x1.f58df1ee57a83p-1,
+      0x1.8ca6c130fa167p+2, 0x1.280f361e30196p+1, 0x1.d6b58b20bea14p+1, 0x1.968f99cc5a5dep+1,
+      -0x1.b409da5dbae65p-3, 0x1.1483e534e73e6p-1, 0x1.0c50cec1b6096p+2, 0x1.6212b7b9f9e09p+2,
+      -0x1.4d3f895dd1f48p+1, 0x1.bf094099c08b7p+1, 0x1.91c2d8ac3b781p+1, -0x1.f63fa0824957p+0,
+      0x1.6962890a9e78p+0, 0x1.c95272c1aad81p+1, 0x1.49ea9956c945cp+1, 0x1.69e655e9d066fp+2,
+      0x1.ce92d60f275f4p+1, -0x1.4d77c3458ce03p+1, 0x1.74ad0c5b83abp+2, 0x1.1b45e256fb89bp-1,
+      0x1.bef71e0a03f7bp+1, 0x1.e68d919ee238fp+2, 0x1.60347515c42e1p+2, 0x1.05353827d8d62p-1;
+  return p;
+}
+
+TEST(Compression, TurnsRoundWhereItsFamilyEndsBeforeTheTarget) {
+  const Packing start = fold_above_target_state();
+  ASSERT_GT(pressure_of(start), 1e-3);
+  const CompressionResult r = compress_to_pressure(start, 1e-3);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.turns, 1);
+  EXPECT_TRUE(r.message.empty()) << r.message;
+  EXPECT_LT(std::abs(r.pressure - 1e-3), 1e-5 * 1e-3);
+  EXPECT_LT(test::max_residual(r.packing), 1e-13);
+  EXPECT_NEAR(pressure_of(r.packing), r.pressure, 1e-12 * r.pressure);
+  std::printf("[ measured ] turn round: %ld trials, %ld halvings, phi %.9f -> %.9f\n", r.steps, r.halvings,
+              packing_fraction(start), packing_fraction(r.packing));
+}
+
 TEST(Compression, DecompressesFromAboveTheTarget) {
   for (double R : {1.0, 2.0}) {
     SCOPED_TRACE("R = " + std::to_string(R));
