@@ -25,15 +25,6 @@ if(PHIGAMMA_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()
 
-# Version and git hash for provenance, fixed at configure time.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE PHIGAMMA_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0)
-  set(PHIGAMMA_GIT_HASH "unknown")
-endif()
-
 add_subdirectory(src)
 add_subdirectory(apps)
 

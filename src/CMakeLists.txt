@@ -1,5 +1,10 @@
 # The phigamma library: physics core (no I/O) in layers, plus the io layer on top.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+add_custom_target(phigamma_git_hash ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/git_hash.hpp.in
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/git_hash.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/git_hash.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/git_hash.hpp
+  COMMENT "git hash for provenance")
 
 add_library(phigamma_core
   geometry/box.cpp
@@ -57,5 +62,6 @@ target_compile_features(phigamma_core PUBLIC cxx_std_20)
 target_link_libraries(phigamma_core PUBLIC Eigen3::Eigen GSL::gsl Threads::Threads PRIVATE CGAL::CGAL)
 target_compile_options(phigamma_core PRIVATE -Wall -Wextra)
 add_library(phigamma::core ALIAS phigamma_core)
+add_dependencies(phigamma_core phigamma_git_hash)
 
 add_subdirectory(io)
