@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "continuation/continuation_checks.hpp"
+#include "support/stored_states.hpp"
 
 namespace phigamma {
 namespace {
@@ -184,16 +185,9 @@ INSTANTIATE_TEST_SUITE_P(Engine, Unjamming, ::testing::Values(UnjamCase{1.0, 1},
 // P = 1e-6, seed 4 (hexadecimal, exact). Its network (63 terms, no rattlers) has a soft mode,
 // lambda_min = 5.2e-7 against ~1e-3 for the other families of the path.
 Packing mirror_minima_state() {
-  Packing p;
-  p.shape = Shape::circulo_line;
-  p.aspect_ratio = 2.0;
-  p.box.L = 0x1.b7af51a289f3ap+2;
-  p.box.gamma = 0x1.635624b47b6dbp-7;
-  p.sigma.resize(16);
-  p.sigma << 1, 1, 1, 1, 1, 1, 1, 1, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4;
-  p.half_length = 0.5 * (p.aspect_ratio - 1.0) * p.sigma;
-  p.q.resize(48);
-  p.q <<
+  return test::stored_circulo_lines(
+      2.0, 0x1.b7af51a289f3ap+2, 0x1.635624b47b6dbp-7,
+      {
       0x1.9643001021f62p+2, 0x1.9030565cdabb9p+2, 0x1.07b424bb59013p-1, 0x1.376d90d6012e3p+0,
       0x1.c3d456248f9d7p+2, 0x1.89a6f44a20331p+1, 0x1.4981902e0dbd7p+2, 0x1.2ec5c7de46f3cp+2,
       0x1.0d639089991c6p-1, 0x1.7a535145d37b4p+1, 0x1.065b83ba0c10ep+0, -0x1.4ec6bc4936deap+1,
@@ -205,8 +199,7 @@ Packing mirror_minima_state() {
       -0x1.4ec6d2260bd59p+1, 0x1.b85371f9f2956p+1, 0x1.8f41b3d52f542p+1, -0x1.eb570ecc707e1p+0,
       0x1.5fd2c2ba3a218p+0, 0x1.cf69340d45e97p+1, 0x1.46b109a8eb782p+1, 0x1.6516296c4fc74p+2,
       0x1.cbf4cb674b5bcp+1, -0x1.4ec6d69b3f876p+1, 0x1.75af93acc1f7ep+2, 0x1.200fc88591e01p-1,
-      0x1.c5c9720171f6fp+1, 0x1.de73b2519a0fbp+2, 0x1.60cce32ee5b47p+2, 0x1.07b465fa5f636p-1;
-  return p;
+      0x1.c5c9720171f6fp+1, 0x1.de73b2519a0fbp+2, 0x1.60cce32ee5b47p+2, 0x1.07b465fa5f636p-1});
 }
 
 TEST(Engine, StaysOnTheMinimumOfANetworkWithMirrorMinima) {

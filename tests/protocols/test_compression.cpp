@@ -9,6 +9,7 @@
 
 #include "model/affine.hpp"
 #include "protocols/compression_checks.hpp"
+#include "support/stored_states.hpp"
 
 namespace phigamma {
 namespace {
@@ -98,16 +99,9 @@ TEST(Compression, DiscardsATrialWhoseRelaxationFailsAndHalvesTheStep) {
 // down to Delta phi / phi = 9e-16. Every decompression trial, however small, rearranges to
 // P < 1e-3 (hexadecimal, exact).
 Packing fold_above_target_state() {
-  Packing p;
-  p.shape = Shape::circulo_line;
-  p.aspect_ratio = 2.0;
-  p.box.L = 0x1.b77f13d21832cp+2;
-  p.box.gamma = 0x1.969a0062a7ec3p-6;
-  p.sigma.resize(16);
-  p.sigma << 1, 1, 1, 1, 1, 1, 1, 1, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4, 1.4;
-  p.half_length = 0.5 * (p.aspect_ratio - 1.0) * p.sigma;
-  p.q.resize(48);
-  p.q <<
+  return test::stored_circulo_lines(
+      2.0, 0x1.b77f13d21832cp+2, 0x1.969a0062a7ec3p-6,
+      {
       0x1.9b5081ccc8629p+2, 0x1.8e0cba6db8ff8p+2, 0x1.0448c996afap-1, 0x1.4fad7cc4c9a0dp+0,
       0x1.c2c62d0f2866fp+2, 0x1.9264872697aeap+1, 0x1.5021c7f7dde11p+2, 0x1.3135ce934b1f7p+2,
       0x1.13378d6147c8bp-1, 0x1.78913c77ec1afp+1, 0x1.0b36cbb1e0103p+0, -0x1.4ce82c842f7cbp+1,
@@ -119,8 +113,7 @@ Packing fold_above_target_state() {
       -0x1.4d3f895dd1f48p+1, 0x1.bf094099c08b7p+1, 0x1.91c2d8ac3b781p+1, -0x1.f63fa0824957p+0,
       0x1.6962890a9e78p+0, 0x1.c95272c1aad81p+1, 0x1.49ea9956c945cp+1, 0x1.69e655e9d066fp+2,
       0x1.ce92d60f275f4p+1, -0x1.4d77c3458ce03p+1, 0x1.74ad0c5b83abp+2, 0x1.1b45e256fb89bp-1,
-      0x1.bef71e0a03f7bp+1, 0x1.e68d919ee238fp+2, 0x1.60347515c42e1p+2, 0x1.05353827d8d62p-1;
-  return p;
+      0x1.bef71e0a03f7bp+1, 0x1.e68d919ee238fp+2, 0x1.60347515c42e1p+2, 0x1.05353827d8d62p-1});
 }
 
 TEST(Compression, TurnsRoundWhereItsFamilyEndsBeforeTheTarget) {
