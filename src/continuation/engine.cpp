@@ -1111,6 +1111,12 @@ PathResult Engine::run(const Packing& start) {
     }
     if (m_dir * (target - m_opt.tau_end) >= 0) target = m_opt.tau_end;
     if (family_ends_at) target = *std::exchange(family_ends_at, std::nullopt);
+    // A rejected step: retried from cur at half its length, without growth for a few steps.
+    auto reject_step = [&] {
+      ++m_res.rejected_steps;
+      h = 0.5 * std::abs(target - cur.tau);
+      no_grow = 4;
+    };
     double correction = 0;
     std::optional<Packing> trial = target == cur.tau ? std::nullopt : solve_at(cur, target, &correction);
     // A corrector that moves the state by more than half the predicted non-affine motion (plus
@@ -1121,9 +1127,7 @@ PathResult Engine::run(const Packing& start) {
     Point nxt;
     bool at_fold = false;  // nxt is the last state before a fold of the family
     if (!trial) {
-      ++m_res.rejected_steps;
-      h = 0.5 * std::abs(target - cur.tau);
-      no_grow = 4;
+      reject_step();
       // Near a fold (saddle-node) of the family lambda_min^2 is linear in tau: extrapolate from
       // the last two accepted states; if the fold is closer than the failing step, it ends here.
       const double dist = lambda_zero_distance(cur);
@@ -1157,21 +1161,15 @@ PathResult Engine::run(const Packing& start) {
     // lambda_min changes sign continuously: a crossing must have been approached (its zero
     // extrapolated to within two steps), else nxt is on another branch of the network (see
     // left_branch: the saddle between mirror minima has lambda_min ~ -lambda_min / 2 of theirs)
-    // and the step is retried shorter, down to 1e3 locate_tol.
+    // and the step is retried shorter, down to 1e3 locate_tol. So is a step with a double
+    // crossing (a Hermite dip) and no single one.
     const bool lambda_crossed = std::any_of(crossed.begin(), crossed.end(), [](const TestFunction* f) {
       return f->kind == EventKind::instability;
     });
-    if (lambda_crossed && !at_fold && lambda_zero_distance(cur) > 2 * std::abs(nxt.tau - cur.tau) &&
-        std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
-      ++m_res.rejected_steps;
-      h = 0.5 * std::abs(target - cur.tau);
-      no_grow = 4;
-      continue;
-    }
-    if (crossed.empty() && dip && !at_fold) {
-      ++m_res.rejected_steps;
-      h = 0.5 * std::abs(target - cur.tau);
-      no_grow = 4;
+    const bool unapproached = lambda_crossed && !at_fold && lambda_zero_distance(cur) > 2 * std::abs(nxt.tau - cur.tau) &&
+                              std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
+    if (unapproached || (crossed.empty() && dip && !at_fold)) {
+      reject_step();
       continue;
     }
     if (crossed.empty()) {
@@ -1228,9 +1226,7 @@ PathResult Engine::run(const Packing& start) {
         history.push_back(&inside.back());
       }
       if (!clean) {
-        ++m_res.rejected_steps;
-        h = 0.5 * std::abs(target - cur.tau);
-        no_grow = 4;
+        reject_step();
         continue;
       }
       for (std::size_t k = 0; k < inside.size(); ++k) add_sample(m_res.families.back(), inside[k], std::move(inside_samples[k]));
@@ -1286,9 +1282,7 @@ PathResult Engine::run(const Packing& start) {
     }
     Point ev = ps ? make_point(std::move(*ps)) : cur;
     if (!at_fold && left_branch(cur, instability_value(ev), nxt)) {
-      ++m_res.rejected_steps;
-      h = 0.5 * std::abs(target - cur.tau);
-      no_grow = 4;
+      reject_step();
       continue;
     }
     // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps.
