@@ -55,6 +55,9 @@ TestKey key_of(const TestFunction& f) {
 /// Tolerance below which a test function counts as crossed (round-off of distances ~1e-15).
 constexpr double kInstabilityEps = 1e-12;
 double crossing_eps(const TestFunction& f) { return f.kind == EventKind::instability ? kInstabilityEps : 1e-14; }
+/// Rates of term test functions (distance per unit tau, O(1) on the maps' paths) at or below this
+/// are round-off of the tangent solve (1e-17 .. 1e-15 seen), not a direction.
+constexpr double kRoundoffRate = 1e-12;
 
 /// The true energy (all contacts, not a frozen network) at p, rattlers aside: max |force| and
 /// the largest contact force |V'| (no contact: infinite force), and P.
@@ -888,23 +891,29 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
     const FrozenEvaluation e2 = fam2->evaluate(ev.p);
     const double stab = fam2->stability(ev.p, m_opt.kind, e2);
     const Tangent t2 = fam2->tangent(ev.p, m_opt.kind, e2);
+    // Each changed term must move off its boundary on the new network, or stay on it: a rate at
+    // round-off (|rate| <= kRoundoffRate) is a term the new network holds at its boundary, e.g. a
+    // contact that closes on the end of a slider and only pushes it along its axis (zero force;
+    // N = 6, R = 2 map, gamma = 0.9875, phi = 0.904287: new rate +7e-17, against -2.2 on the old
+    // network). Deciding those by the sign of round-off made jump changes that change nothing.
+    auto leaves = [&](double rate) { return m_dir * rate > -kRoundoffRate; };
     bool consistent = true;
     for (const TestFunction& f : set) {
       if (f.kind == EventKind::contact_open) {
         if (fam2->floppy().rattler[f.key.A] || fam2->floppy().rattler[f.key.B]) continue;
         const Term t = evaluate_term(ev.p, f.key, Projection::automatic, 0, false);
-        consistent &= m_dir * term_rates(t, t2).r > 0;
+        consistent &= leaves(term_rates(t, t2).r);
       } else {
         const TermState& s = intended[f.key];
         const Term t = evaluate_term(ev.p, f.key, s.interior ? Projection::interior : Projection::clamped,
                                      s.end, false);
         const TermRates r = term_rates(t, t2);
         if (f.kind == EventKind::contact_close) {
-          consistent &= m_dir * r.r < 0;
+          consistent &= leaves(-r.r);
         } else if (s.interior) {
-          consistent &= m_dir * (t.g.s_star >= 0 ? -r.s_star : r.s_star) > 0;
+          consistent &= leaves(t.g.s_star >= 0 ? -r.s_star : r.s_star);
         } else {
-          consistent &= m_dir * s.end * r.s_star > 0;
+          consistent &= leaves(s.end * r.s_star);
         }
       }
     }
@@ -1296,8 +1305,10 @@ PathResult Engine::run(const Packing& start) {
     for (const TestFunction& f : ev.tests) {
       if (f.kind == EventKind::instability) continue;
       const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
-      // Joins the event if it reaches zero within simultaneous_tol of tau* along the tangent.
-      if (!listed && f.has_rate && m_dir * f.rate < 0 &&
+      // Joins the event if it reaches zero within simultaneous_tol of tau* along the tangent. A
+      // term held at zero with a rate at round-off (the zero-force contact on a slider's end,
+      // above) reaches nothing: it changes at its own root, if ever.
+      if (!listed && f.has_rate && m_dir * f.rate < -kRoundoffRate &&
           std::abs(f.value) < m_opt.simultaneous_tol * std::abs(f.rate)) {
         set.push_back(f);
       }

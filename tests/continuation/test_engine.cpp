@@ -223,5 +223,40 @@ TEST(Engine, StaysOnTheMinimumOfANetworkWithMirrorMinima) {
   EXPECT_LT(dq, 1e-8);
 }
 
+// N = 6, R = 2 map (seed 1), column gamma = 0.9875: the state just after the jump change at phi =
+// 0.902756. Particle 0 is a slider; under compression at fixed gamma particle 2 meets its end near
+// phi = 0.90429 and only pushes it along its axis, so the new contact carries no force and its
+// rate on the new network is round-off (~1e-16). The engine used to read that sign: depending on
+// the steps the close was a point change, or a "jump change" (dU = the compression work over the
+// jump offset) that landed on the old network and met the same contact again, 1e-6 later.
+Packing slider_end_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.0c34c30195a45p+2, 0x1.f99999999999ap-1,
+      {0x1.935221719ea56p+2, 0x1.e3008c856c39dp+1, -0x1.a64fc851e6b4bp-2, 0x1.d18c90205eb87p+1,
+       -0x1.4299afea94df6p-1, -0x1.832c0fdae3fdp+0, 0x1.30ee8915ad2d9p+2, 0x1.fa49cfb719996p+1,
+       -0x1.ee66decfca6dap+0, 0x1.088db0a853e94p+1, 0x1.e50464a6fb9f9p-1, -0x1.c43270e8af6c3p-2,
+       0x1.29c17bb124addp+1, 0x1.2df996b2639efp+1, -0x1.c17088d23a438p-2, 0x1.12cca9c3a93bdp+2,
+       0x1.a2de22dd37341p+0, 0x1.38e1c740a237ap+0});
+}
+
+TEST(Engine, AContactThatClosesOnTheEndOfASliderIsAPointChange) {
+  const Packing start = slider_end_state();
+  for (double max_step : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
+    EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.905, {}, SampleDetail::basic);
+    o.family_curvature = false;
+    o.max_step = max_step;
+    const PathResult r = follow_path(start, o);
+    ASSERT_TRUE(r.completed) << "max_step " << max_step << ": " << r.message;
+    ASSERT_EQ(r.events.size(), 1u) << "max_step " << max_step << ": the first at phi " << r.events.front().phi;
+    const EventRecord& e = r.events.front();
+    EXPECT_EQ(e.kind, EventKind::contact_close) << "max_step " << max_step;
+    EXPECT_TRUE(e.point) << "max_step " << max_step << ": dU = " << e.dU;
+    EXPECT_EQ(e.added.size(), 1u) << "max_step " << max_step;
+    EXPECT_NEAR(e.phi, 0.90429, 1e-4) << "max_step " << max_step;
+    std::printf("[ measured ] slider end: max_step %.0e, close at phi %.9f, |dU| %.1e\n", max_step, e.phi,
+                std::abs(e.dU));
+  }
+}
+
 }  // namespace
 }  // namespace phigamma
