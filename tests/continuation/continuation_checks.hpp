@@ -417,6 +417,8 @@ struct EventStats {
   double max_slow_sliding_dG = 0;  ///< their max |dG| / G_affine
   double max_residual = 0;     ///< fresh max |dU/dq| at event states
   double max_jump_excess = -std::numeric_limits<double>::infinity();  ///< see check_events
+  double max_jump_dU_error = 0;  ///< max |dU - (U of the new family at the event - U before)| / tolerance
+  int new_family_unreached = 0;  ///< jumps whose new family has no state at the event's tau
   unsigned checks = check_balance | check_location | check_classification;  ///< applied
   void print(const std::string& label) const {
     std::printf("[ measured ] events %s: %d point, %d jump (%d instabilities)", label.c_str(), point, jump,
@@ -427,8 +429,9 @@ struct EventStats {
     }
     if (checks & check_classification) {
       std::printf(" | point: max boundary margin %.1e, max |dU|/U %.1e, max |dSigma|/G_a %.1e, min |dG|/G_a "
-                  "%.1e | jump: max (change - bound)/U %.2e",
-                  max_boundary, max_dU_point, max_dSigma_point, min_dG_point, max_jump_excess);
+                  "%.1e | jump: max change/tolerance %.2e, max dU error/tolerance %.1e (%d without the new family at tau)",
+                  max_boundary, max_dU_point, max_dSigma_point, min_dG_point, max_jump_excess, max_jump_dU_error,
+                  new_family_unreached);
       if (slow_sliding > 0) {
         std::printf(" | %d type changes with slow sliding (max |dG|/G_a %.1e, explained)", slow_sliding,
                     max_slow_sliding_dG);
@@ -452,15 +455,21 @@ struct EventStats {
 ///    continuous: |dU| < 1e-10 U and |dSigma| < 1e-10 G_affine (the stress carried by a term at zero
 ///    overlap, or the C1 change at a clamp boundary, vanishes), while G jumps: |dG| > 1e-9 G_affine,
 ///    far above the round-off of G (~1e-13 G_affine);
-///  - a jump change changes U, and the relaxation lowers what the path holds fixed: U at fixed phi,
-///    the enthalpy U + P_t A at fixed P. The engine relaxes from the affine state a shear step
-///    jump_offset past the event, which costs at most |Sigma| A delta + G_affine A delta^2, so the
-///    physical bound is dU (or dH) <= |Sigma| A delta + G_affine A delta^2 ("excess" below is the
-///    change minus that bound, over U, which must be < 0).
+///  - a jump change changes U, and dU is the discontinuity at the event: the engine relaxes from
+///    jump_offset past the event, and its dU equals U of the new family solved back at the event's
+///    tau, minus U before (to jump_dU_tolerance). There the relaxation has lowered what the path
+///    holds fixed: U at fixed phi or gamma, the enthalpy U + P_t A at fixed P.
+/// The engine brings the new state back along its tangent, exact to O(delta^2 d2U/dtau2) with
+/// d2U/dtau2 ~ A x (a modulus) (delta = jump_offset = 1e-6): jump_dU_tolerance is that with ten
+/// times G_affine for the modulus, plus round-off. Without the correction dU also holds the
+/// path's work over delta, |Sigma| A delta or P A delta / phi, some 1e6 times more.
+inline double jump_dU_tolerance(double A, double G_affine, double U) {
+  const double delta = EngineOptions{}.jump_offset;
+  return 10 * A * std::abs(G_affine) * delta * delta + 1e-12 * U;
+}
 
 inline void check_events(const PathResult& r, PathKind kind, double P_t, const std::string& label, EventStats& st,
                          unsigned checks = check_balance | check_location | check_classification) {
-  const double delta = EngineOptions{}.jump_offset;
   EventStats local;
   local.checks = st.checks = checks;
   for (size_t k = 0; k < r.events.size(); ++k) {
@@ -713,15 +722,32 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       ++local.jump;
       if (ev.kind == EventKind::instability) ++local.instability;
       EXPECT_GT(std::abs(ev.dU), 1e-10 * e.U) << where << ": a jump change with dU " << ev.dU;
+      // The new state is relaxed delta past the event; dU is the discontinuity at the event: the
+      // new family solved at the event's tau, minus U before. There the relaxation can only have
+      // lowered U (pressure paths: the enthalpy U + P_t A), to O(delta^2).
       const double A = before.box.area();
-      const double bound = std::abs(e.Sigma) * A * delta + Ga * A * delta * delta;
-      const double change = kind == PathKind::pressure
-                                ? ev.dU + P_t * (ev.after.box.area() - A)  // enthalpy
-                                : ev.dU;
-      local.max_jump_excess = std::max(local.max_jump_excess, (change - bound) / e.U);
-      if (kind != PathKind::gamma) {
-        EXPECT_LT(change, bound) << where << (kind == PathKind::pressure ? ": enthalpy" : ": energy")
-                                 << " rises by " << change << " (bound " << bound << ", U " << e.U << ")";
+      if (ev.family_after >= 0) {
+        const FamilyRecord& fa = r.families[ev.family_after];
+        const RawNetwork raw_a = raw_network(fa.network, fa.first_state);
+        ASSERT_TRUE(raw_a.ok) << where << ": a term of the new family does not touch in its first state";
+        const FrozenNetwork fam_a(fa.first_state, raw_a.network,
+                                  find_floppy_particles(fa.first_state, frozen_terms(fa.first_state, raw_a.network.terms, true)));
+        const double back = ev.tau - path_parameter(fa.first_state, kind);
+        if (const std::optional<Packing> at = family_state_at(fam_a, fa.first_state, kind, P_t, back)) {
+          const double U_at = fam_a.evaluate(*at).U;
+          const double err = std::abs(ev.dU - (U_at - e.U));
+          const double tol = jump_dU_tolerance(A, Ga, e.U);
+          local.max_jump_dU_error = std::max(local.max_jump_dU_error, err / tol);
+          EXPECT_LT(err, tol) << where << ": dU " << ev.dU << ", the new family at the event's tau " << U_at - e.U
+                              << " (U " << e.U << ", tolerance " << tol << ")";
+          const double change = kind == PathKind::pressure ? U_at - e.U + P_t * (at->box.area() - A) : U_at - e.U;
+          local.max_jump_excess = std::max(local.max_jump_excess, change / tol);
+          EXPECT_LT(change, tol)
+              << where << (kind == PathKind::pressure ? ": enthalpy" : ": energy") << " rises by " << change
+              << " at the event (U " << e.U << ")";
+        } else {
+          ++local.new_family_unreached;
+        }
       }
     }
   }
@@ -741,6 +767,8 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
   st.max_slow_sliding_dG = std::max(st.max_slow_sliding_dG, local.max_slow_sliding_dG);
   st.max_residual = std::max(st.max_residual, local.max_residual);
   st.max_jump_excess = std::max(st.max_jump_excess, local.max_jump_excess);
+  st.max_jump_dU_error = std::max(st.max_jump_dU_error, local.max_jump_dU_error);
+  st.new_family_unreached += local.new_family_unreached;
 }
 
 // ---------------------------------------------------------------------------------------------
