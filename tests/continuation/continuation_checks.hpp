@@ -429,7 +429,7 @@ struct EventStats {
     }
     if (checks & check_classification) {
       std::printf(" | point: max boundary margin %.1e, max |dU|/U %.1e, max |dSigma|/G_a %.1e, min |dG|/G_a "
-                  "%.1e | jump: max change/tolerance %.2e, max dU error/tolerance %.1e (%d without the new family at tau)",
+                  "%.1e | jump: max change/U %.2e, max dU error/tolerance %.1e (%d without the new family at tau)",
                   max_boundary, max_dU_point, max_dSigma_point, min_dG_point, max_jump_excess, max_jump_dU_error,
                   new_family_unreached);
       if (slow_sliding > 0) {
@@ -455,10 +455,12 @@ struct EventStats {
 ///    continuous: |dU| < 1e-10 U and |dSigma| < 1e-10 G_affine (the stress carried by a term at zero
 ///    overlap, or the C1 change at a clamp boundary, vanishes), while G jumps: |dG| > 1e-9 G_affine,
 ///    far above the round-off of G (~1e-13 G_affine);
-///  - a jump change changes U, and dU is the discontinuity at the event: the engine relaxes from
-///    jump_offset past the event, and its dU equals U of the new family solved back at the event's
-///    tau, minus U before (to jump_dU_tolerance). There the relaxation has lowered what the path
-///    holds fixed: U at fixed phi or gamma, the enthalpy U + P_t A at fixed P.
+///  - a jump change changes U. The engine relaxes from the old state carried affinely jump_offset
+///    past the event, and the relaxation lowers what the path holds fixed there: U at fixed phi or
+///    gamma, the enthalpy U + P_t A at fixed P ("change", over U, must be < 1e-12). The engine's
+///    dU is the discontinuity at the event: U of the new family solved back at the event's tau,
+///    minus U before (to jump_dU_tolerance). That can be > 0 by up to offset x the jump of dU/dtau:
+///    a fold relaxed 1e-6 past it can land on a branch that lies just above at the event itself.
 /// The engine brings the new state back along its tangent, exact to O(delta^2 d2U/dtau2) with
 /// d2U/dtau2 ~ A x (a modulus) (delta = jump_offset = 1e-6): jump_dU_tolerance is that with ten
 /// times G_affine for the modulus, plus round-off. Without the correction dU also holds the
@@ -722,10 +724,25 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       ++local.jump;
       if (ev.kind == EventKind::instability) ++local.instability;
       EXPECT_GT(std::abs(ev.dU), 1e-10 * e.U) << where << ": a jump change with dU " << ev.dU;
-      // The new state is relaxed delta past the event; dU is the discontinuity at the event: the
-      // new family solved at the event's tau, minus U before. There the relaxation can only have
-      // lowered U (pressure paths: the enthalpy U + P_t A), to O(delta^2).
+      // The relaxation starts from the old state carried affinely jump_offset past the event and
+      // lowers what the path holds fixed there: U at fixed phi or gamma, the enthalpy U + P_t A at
+      // fixed P (before the engine's correction of dU, which is checked next).
       const double A = before.box.area();
+      const double tau_after = path_parameter(ev.after, kind);
+      Packing start = before;
+      const double offset = (tau_after > ev.tau ? 1 : -1) * EngineOptions{}.jump_offset;
+      if (kind == PathKind::gamma) {
+        scale_to_phi(start, ev.tau + offset);
+      } else {
+        apply_shear(start, offset);
+      }
+      const double U_start = energy(active_terms_of(start)), U_end = energy(active_terms_of(ev.after));
+      const double change = kind == PathKind::pressure ? U_end - U_start + P_t * (ev.after.box.area() - A) : U_end - U_start;
+      local.max_jump_excess = std::max(local.max_jump_excess, change / e.U);
+      EXPECT_LT(change, 1e-12 * e.U) << where << (kind == PathKind::pressure ? ": enthalpy" : ": energy")
+                                     << " rises by " << change << " in the relaxation (U " << e.U << ")";
+      // dU is the discontinuity at the event: U of the new family solved back at the event's tau,
+      // minus U before.
       if (ev.family_after >= 0) {
         const FamilyRecord& fa = r.families[ev.family_after];
         const RawNetwork raw_a = raw_network(fa.network, fa.first_state);
@@ -740,11 +757,6 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
           local.max_jump_dU_error = std::max(local.max_jump_dU_error, err / tol);
           EXPECT_LT(err, tol) << where << ": dU " << ev.dU << ", the new family at the event's tau " << U_at - e.U
                               << " (U " << e.U << ", tolerance " << tol << ")";
-          const double change = kind == PathKind::pressure ? U_at - e.U + P_t * (at->box.area() - A) : U_at - e.U;
-          local.max_jump_excess = std::max(local.max_jump_excess, change / tol);
-          EXPECT_LT(change, tol)
-              << where << (kind == PathKind::pressure ? ": enthalpy" : ": energy") << " rises by " << change
-              << " at the event (U " << e.U << ")";
         } else {
           ++local.new_family_unreached;
         }

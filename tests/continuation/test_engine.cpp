@@ -3,6 +3,7 @@
 // fixed-phi paths of N = 6 and 16 packings; larger ensembles are in test_engine_slow.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <ostream>
 
@@ -256,6 +257,45 @@ TEST(Engine, AContactThatClosesOnTheEndOfASliderIsAPointChange) {
     std::printf("[ measured ] slider end: max_step %.0e, close at phi %.9f, |dU| %.1e\n", max_step, e.phi,
                 std::abs(e.dU));
   }
+}
+
+// N = 6, R = 2 map (seed 1), column gamma = 0.6525: the state just after the point change at phi =
+// 0.896801. Compressed at fixed gamma it meets an instability at phi = 0.905267 (a jump into
+// another network) and, 5e-5 later on the family it lands in, an instability whose relaxation
+// keeps the network: a supercritical pitchfork. There the state goes on continuously onto one of
+// two mirror branches that leave the (now unstable) old one: P, lambda_min and, to O(offset^2),
+// U join the old family's at the event, while G drops by 1.1e-3.
+Packing two_instabilities_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.0d185e89ee6afp+2, 0x1.4e147ae147ae1p-1,
+      {0x1.45295df9d8e67p+2, 0x1.e1fb418159427p+1, 0x1.dd8bd1cefd372p-2, 0x1.f55b7bca15e6dp+1,
+       -0x1.4e75f27a45f5cp-2, -0x1.1710e367e626cp+1, 0x1.c01ea9b38b0b1p+1, 0x1.d394843e1e6d5p+1,
+       -0x1.1710e367e626cp+1, 0x1.6fa8682c02beep+0, 0x1.f7edf14fa463bp-1, -0x1.3de9979fdb7bep-2,
+       0x1.c6ea68a785788p+0, 0x1.2bca499aec95bp+1, -0x1.3de9979fdb7bfp-2, 0x1.dabd12bed078dp+1,
+       0x1.a9c5c5eed5ae8p+0, 0x1.35e2901c70bf2p+0});
+}
+
+// A compression at fixed gamma (a map column) through both instabilities, under the balance and
+// classification checks of check_events (the Events cases are pressure and phi paths). Not the
+// location check: a window past the pitchfork its corrector lands on the mirror branch, which
+// touches the old family there, and finds it stable.
+TEST(Engine, JumpChangesOfACompressionAtFixedGammaPassTheEventChecks) {
+  EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.907, {}, SampleDetail::moduli);
+  const PathResult r = follow_path(two_instabilities_state(), o);
+  ASSERT_TRUE(r.completed) << r.message;
+  test::check_records(r, PathKind::gamma, "gamma_0.6525");
+  test::EventStats st;
+  test::check_events(r, PathKind::gamma, 0.0, "gamma_0.6525", st, test::check_balance | test::check_classification);
+  ASSERT_EQ(st.instability, 2) << "the test is about the two instabilities";
+  // The pitchfork: no energy released (the relaxation started 1e-6 past it, where the path's work
+  // is P A / phi x 1e-6 = 2.8e-7), no contact changed.
+  const auto it = std::find_if(r.events.rbegin(), r.events.rend(), [](const EventRecord& ev) { return ev.kind == EventKind::instability; });
+  const EventRecord& e = *it;
+  EXPECT_TRUE(e.added.empty() && e.removed.empty() && e.retyped.empty());
+  const double work = e.P * e.before.box.area() / e.phi * EngineOptions{}.jump_offset;
+  std::printf("[ measured ] pitchfork: dU %.2e (path work over the offset %.2e), dG %.3e\n", e.dU, work, e.dG);
+  EXPECT_LT(std::abs(e.dU), 1e-3 * work);
+  EXPECT_NEAR(e.dG, -1.07e-3, 0.02e-3);
 }
 
 }  // namespace
