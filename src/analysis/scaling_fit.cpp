@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gsl/gsl_blas.h>
@@ -116,6 +117,19 @@ bool run(const Data& d, const std::vector<double>& x0, ScalingFit& out) {
       // beta = chi - exp(x4): var = var(chi) + delta^2 var(x4) - 2 delta cov(chi, x4).
       const double cv = scale * gsl_matrix_get(cov, 2, 4);
       f.beta_err = std::sqrt(std::max(0.0, f.chi_err * f.chi_err + delta * delta * err(4) * err(4) - 2 * delta * cv));
+      // Data without a crossover let the fit push c P^(chi - beta) out of their range (c -> 0 or
+      // chi - beta -> infinity), where c and beta are not determined (an N = 128 ensemble gave
+      // beta = -2.5e216 +- 0): only a crossover pressure inside the data makes a crossover fit.
+      const double P_star = std::pow(f.c, -1 / delta);
+      const auto [lo, hi] = std::minmax_element(d.P.begin(), d.P.end());
+      const bool finite = std::isfinite(f.G0_err) && std::isfinite(f.b_err) && std::isfinite(f.chi_err) &&
+                          std::isfinite(f.c_err) && std::isfinite(f.beta_err) && std::isfinite(f.beta);
+      if (!(finite && P_star >= *lo && P_star <= *hi)) {
+        f.valid = false;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "the fitted crossover lies outside the data (P* = %.1e)", P_star);
+        out.message = buf;
+      }
     }
     gsl_matrix_free(cov);
     ok = f.valid && (!out.valid || f.chi2 < out.chi2);
@@ -184,7 +198,8 @@ ScalingFit fit_scaling(const std::vector<double>& P, const std::vector<double>& 
     }
   }
   gsl_set_error_handler(old);
-  if (!out.valid) out.message = "the fit did not converge";
+  if (!out.valid && out.message.empty()) out.message = "the fit did not converge";
+  if (out.valid) out.message.clear();
   return out;
 }
 

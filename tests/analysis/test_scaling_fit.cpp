@@ -95,6 +95,28 @@ TEST(ScalingFit, GivenErrorsWeightTheResiduals) {
   EXPECT_LT(f.chi2, dof + 5 * std::sqrt(2 * dof));
 }
 
+// Data with no crossover (a pure power law with noise): the crossover form can only push c P^(chi
+// - beta) out of the data (c -> 0 or chi - beta -> infinity; the N = 128, R = 1.5 ensemble gave beta =
+// -2.5e216 +- 0). That is no crossover fit: not valid, with a message, and every number of a valid
+// fit is finite with its crossover pressure inside the data.
+TEST(ScalingFit, ACrossoverOutsideTheDataIsNotAFit) {
+  const Truth t{1e-3, 0.8, 1.0, 0.0, 0.0};
+  const std::vector<double> P = pressures(26);
+  for (unsigned long seed : {1ul, 2ul, 3ul, 4ul}) {
+    const ScalingFit f = fit_scaling(P, synthetic(P, t, 3e-2, seed), true);
+    if (!f.valid) {
+      EXPECT_FALSE(f.message.empty());
+      continue;
+    }
+    for (double v : {f.G0, f.b, f.chi, f.c, f.beta, f.G0_err, f.b_err, f.chi_err, f.c_err, f.beta_err}) {
+      EXPECT_TRUE(std::isfinite(v)) << "seed " << seed;
+    }
+    const double P_star = std::pow(f.c, -1 / (f.chi - f.beta));
+    EXPECT_GE(P_star, P.front()) << "seed " << seed << ": c " << f.c << ", chi " << f.chi << ", beta " << f.beta;
+    EXPECT_LE(P_star, P.back()) << "seed " << seed << ": c " << f.c << ", chi " << f.chi << ", beta " << f.beta;
+  }
+}
+
 TEST(ScalingFit, TooFewPointsIsNotAFit) {
   const ScalingFit f = fit_scaling({1e-6, 1e-5, 1e-4}, {1e-3, 2e-3, 4e-3}, true);
   EXPECT_FALSE(f.valid);
