@@ -844,15 +844,14 @@ bool Engine::relax_after_jump(Packing& past) {
 
 bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next) {
   EventRecord rec;
-  // The kind is that of the earliest root, except that a term event simultaneous with an
-  // instability names it (at unjamming on a fixed-phi path every contact opens where lambda_min
-  // touches zero).
-  rec.kind = set.front().kind;
+  // The roots of the set are within simultaneous_tol, where their order is round-off (it made
+  // the name of the same change depend on the steps in 12 columns of the N = 6, R = 2 map): the
+  // event is named by the first kind present of contact_open, contact_close, type_change, and a
+  // term event simultaneous with an instability names it (at unjamming on a fixed-phi path every
+  // contact opens where lambda_min touches zero).
+  rec.kind = EventKind::instability;
   for (const TestFunction& f : set) {
-    if (f.kind != EventKind::instability) {
-      rec.kind = f.kind;
-      break;
-    }
+    if (f.kind != EventKind::instability && (rec.kind == EventKind::instability || f.kind < rec.kind)) rec.kind = f.kind;
   }
   rec.tau = ev.tau;
   rec.before = ev.p;
