@@ -163,7 +163,8 @@ class Engine {
     return o;
   }
   // --- records
-  Sample sample(const Point& pt, const FrozenNetwork& fam);
+  /// The sample at pt; min_eigenvalue: lambda_min of fam at pt if already computed (NaN: compute it).
+  Sample sample(const Point& pt, const FrozenNetwork& fam, double min_eigenvalue = kNaN);
   void add_sample(FamilyRecord& f, const Point& pt) { add_sample(f, pt, sample(pt, *m_fam)); }
   void add_sample(FamilyRecord& f, const Point& pt, Sample s) {
     f.samples.push_back(std::move(s));
@@ -365,7 +366,7 @@ double Engine::linear_G(const Packing& p, const FrozenNetwork& fam) {
   return linear_response(p, e.terms, fam.floppy(), response_options(fam)).G();
 }
 
-Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
+Sample Engine::sample(const Point& pt, const FrozenNetwork& fam, double min_eigenvalue) {
   Sample s;
   const FrozenEvaluation& e = pt.e;  // of this family at pt.p (rattlers, which may have moved since, do not enter)
   s.gamma = pt.p.box.gamma;
@@ -379,7 +380,7 @@ Sample Engine::sample(const Point& pt, const FrozenNetwork& fam) {
   s.dphi_dgamma_P = s.curvature = kNaN;
   s.min_eigenvalue = kNaN;
   if (m_opt.detail == SampleDetail::basic) return s;
-  s.min_eigenvalue = fam.stability(pt.p, m_opt.kind, e);
+  s.min_eigenvalue = std::isnan(min_eigenvalue) ? fam.stability(pt.p, m_opt.kind, e) : min_eigenvalue;
   const LinearResponse lr = linear_response(pt.p, e.terms, fam.floppy(), response_options(fam));
   s.G = lr.G();
   s.G_affine = lr.G_affine();
@@ -1224,7 +1225,7 @@ PathResult Engine::run(const Packing& start) {
         taus.clear();  // nothing left to solve
       }
       inside.reserve(taus.size());  // the history points into it
-      std::vector<Sample> inside_samples;
+      std::vector<double> inside_lambda;
       std::vector<const Point*> history{&cur};
       for (double tau : taus) {
         std::optional<Point> sp = solve_sample(history, tau);
@@ -1232,10 +1233,11 @@ PathResult Engine::run(const Packing& start) {
           clean = false;
           break;
         }
-        inside_samples.push_back(sample(*sp, *m_fam));
         // Where the detail gives lambda_min, a sample unstable between two stable ends was
-        // solved onto another branch of the network (see left_branch).
-        if (left_branch(cur, inside_samples.back().min_eigenvalue, nxt)) {
+        // solved onto another branch of the network (see left_branch). Only lambda_min here:
+        // the moduli are computed once the step is known clean.
+        inside_lambda.push_back(m_opt.detail == SampleDetail::basic ? kNaN : m_fam->stability(sp->p, m_opt.kind, sp->e));
+        if (left_branch(cur, inside_lambda.back(), nxt)) {
           clean = false;
           break;
         }
@@ -1246,7 +1248,9 @@ PathResult Engine::run(const Packing& start) {
         reject_step();
         continue;
       }
-      for (std::size_t k = 0; k < inside.size(); ++k) add_sample(m_res.families.back(), inside[k], std::move(inside_samples[k]));
+      for (std::size_t k = 0; k < inside.size(); ++k) {
+        add_sample(m_res.families.back(), inside[k], sample(inside[k], *m_fam, inside_lambda[k]));
+      }
       next_sample += inside.size();
       while (next_sample < samples.size() && m_dir * (samples[next_sample] - nxt.tau) <= 1e-14) {
         record_sample(nxt);
