@@ -747,7 +747,7 @@ void Engine::push_event(EventRecord rec, const Point& after, double U0, double S
     // A jump change relaxes from jump_offset past the event: bring the new state back to the
     // event's tau along its own family (to O(jump_offset^2)), so that dU is the discontinuity at
     // the event and not also the work of the path over the offset (at fixed gamma P A / phi x 1e-6,
-    // larger than the energy released by 95 of the 463 jumps of the N = 6, R = 2 map). At force
+    // larger than the energy released by 105 of the 463 jumps of the N = 6, R = 2 map). At force
     // balance dU/dtau = A (Sigma dgamma/dtau - 2 P dln lambda/dtau).
     const double dU_dtau = after.p.box.area() * (after.e.Sigma * after.t.dgamma - 2.0 * after.e.P * after.t.dlnlambda);
     rec.dU -= (after.tau - rec.tau) * dU_dtau;

@@ -248,7 +248,8 @@ TEST(Engine, AContactThatClosesOnTheEndOfASliderIsAPointChange) {
     o.max_step = max_step;
     const PathResult r = follow_path(start, o);
     ASSERT_TRUE(r.completed) << "max_step " << max_step << ": " << r.message;
-    ASSERT_EQ(r.events.size(), 1u) << "max_step " << max_step << ": the first at phi " << r.events.front().phi;
+    ASSERT_EQ(r.events.size(), 1u) << "max_step " << max_step << ": the first at phi "
+                                   << (r.events.empty() ? 0.0 : r.events.front().phi);
     const EventRecord& e = r.events.front();
     EXPECT_EQ(e.kind, EventKind::contact_close) << "max_step " << max_step;
     EXPECT_TRUE(e.point) << "max_step " << max_step << ": dU = " << e.dU;
