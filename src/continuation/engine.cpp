@@ -230,6 +230,9 @@ class Engine {
   std::vector<std::pair<double, Packing>> m_family_states;  // accepted states of the current family
   double m_prev_lambda = std::numeric_limits<double>::quiet_NaN();  // lambda_min one step back
   double m_prev_tau = 0;
+  /// Cagings in a row that left the rattler a rattler (no event; see cage_rattler).
+  static constexpr int kQuietCagings = 10;
+  int m_quiet_cagings = 0;
   /// The last state correct_at() returned, with the evaluation the corrector ended on (identical
   /// to m_fam->evaluate of it): most corrected states are evaluated next.
   struct LastSolve {
@@ -696,7 +699,6 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   rec.family_before = m_res.families.back().id;
   const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma, G0 = linear_G(at_lo.p, *m_fam);
   const Network old_network = primary_cell_network(m_fam->network(), at_lo.p);
-  end_family(at_lo, static_cast<int>(m_res.events.size()));
   // The cage closes between lo and hi (< locate_tol apart). At hi the rattler, relaxed to force
   // balance, presses on every wall of its cage (at lo it touches only the wall FIRE stopped at):
   // those contacts, and any within round-off of touching, form the new network.
@@ -714,11 +716,25 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   }
   Point np;
   const bool stable = fam2.stability(touching, m_opt.kind, fam2.evaluate(touching)) > 1e-12;
-  set_family(fam2);
-  if (stable && m_fam->correct(touching, m_opt.kind, m_opt.P_target).converged) {
+  if (stable && fam2.correct(touching, m_opt.kind, m_opt.P_target).converged) {
+    // A rattler pressed on its cage that stays a rattler changes no term of the network: the
+    // family goes on (the disk map recorded 9 such "point changes" that changed nothing, and
+    // whether the caging that followed ~3e-11 later was one with them depended on the steps).
+    // At most kQuietCagings in a row, so that a cage that closes again at once cannot make the
+    // path crawl by locate_tol.
+    const NetworkDiff dd = diff(old_network, primary_cell_network(fam2.network(), touching));
+    if (dd.added.empty() && dd.removed.empty() && dd.retyped.empty() && m_quiet_cagings < kQuietCagings) {
+      ++m_quiet_cagings;
+      set_family(fam2);
+      cur = make_point(touching);
+      return true;
+    }
+    end_family(at_lo, static_cast<int>(m_res.events.size()));
+    set_family(fam2);
     np = make_point(touching);
     rec.point = true;
   } else {
+    end_family(at_lo, static_cast<int>(m_res.events.size()));
     Packing after = caged.p;
     relax(after, m_opt.relax);
     if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target, m_opt.compression()).packing;
@@ -730,6 +746,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     np = make_point(after);
     rec.point = false;
   }
+  m_quiet_cagings = 0;
   push_event(std::move(rec), np, U0, S0, G0, old_network);
   cur = std::move(np);
   begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
@@ -1257,6 +1274,7 @@ PathResult Engine::run(const Packing& start) {
         ++next_sample;
       }
       cur = std::move(nxt);
+      m_quiet_cagings = 0;
       m_family_states.emplace_back(cur.tau, cur.p);
       if (at_fold) {
         // The family ends at its fold: a jump change.

@@ -299,5 +299,36 @@ TEST(Engine, JumpChangesOfACompressionAtFixedGammaPassTheEventChecks) {
   EXPECT_NEAR(e.dG, -1.07e-3, 0.02e-3);
 }
 
+// N = 6 disk map (seed 1), column gamma = 0.1925: the jamming-line state. Compressed at fixed gamma,
+// a rattler is caged near phi = 0.858764 and joins the network with three contacts. With short
+// steps the bisection used to stop first where the rattler presses on its cage but is still a
+// rattler, and recorded that as a point change that changed no term of the network, with the
+// caging 3e-11 later; with long steps it was one event.
+Packing disk_cage_state() {
+  return test::stored_packing(
+      1.0, 0x1.740168436cc03p+1, 0x1.8a3d70a3d70a4p-3,
+      {0x1.055a1c684639dp+1, 0x1.aeb38698e4247p+1, 0x1.2065d2755fe68p+1, -0x1.ff5838e06069p-2,
+       0x1.d00c5c1083d02p+0, 0x1.321b3f2c5cf11p+1, 0x1.3947e0893981cp-2, 0x1.c64276a6f43f3p-3,
+       0x1.adc0f67b2b285p-1, 0x1.904864eb6da8ep+0, 0x1.2a2d6c24d7b7bp+1, 0x1.4ef6dea39dfa6p+0});
+}
+
+TEST(Engine, ARattlerThatStaysARattlerOnItsCageMakesNoEvent) {
+  for (double max_step : {1e-2, 1e-3, 1e-4}) {
+    EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.865, {}, SampleDetail::basic);
+    o.family_curvature = false;
+    o.max_step = max_step;
+    const PathResult r = follow_path(disk_cage_state(), o);
+    ASSERT_TRUE(r.completed) << "max_step " << max_step << ": " << r.message;
+    for (const EventRecord& e : r.events) {
+      EXPECT_FALSE(e.added.empty() && e.removed.empty() && e.retyped.empty())
+          << "max_step " << max_step << ": " << to_string(e.kind) << " at phi " << e.phi << " changes no term";
+    }
+    ASSERT_EQ(r.events.size(), 1u) << "max_step " << max_step;
+    EXPECT_TRUE(r.events.front().point);
+    EXPECT_EQ(r.events.front().added.size(), 3u) << "max_step " << max_step;
+    EXPECT_NEAR(r.events.front().phi, 0.8587644704, 1e-9) << "max_step " << max_step;
+  }
+}
+
 }  // namespace
 }  // namespace phigamma
