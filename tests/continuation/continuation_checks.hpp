@@ -911,4 +911,36 @@ inline void check_dilatancy(const PathResult& r, double P_t, const std::vector<d
               label.c_str(), n, max_lr, n_short, max_dev_short, max_c_short, used, split, max_fd, max_ex);
 }
 
+/// The dilatancy case of the fast and slow tests: a fixed-P path (gamma 0 -> 0.02, P_t = P) of
+/// every seed, sampled on stencils of step 1e-4 around gamma = 0.004 ... 0.016 and checked by
+/// check_dilatancy; the tally of completed paths must hold most seeds. A seed whose compression
+/// fails is a test failure, or skipped with a line if skip_unjammed (the slow N = 16 seeds).
+inline DilatancyStats dilatancy_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
+                                     bool low_pressure, bool skip_unjammed) {
+  const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
+  const double h = 1e-4;
+  SeedTally tally;
+  DilatancyStats st;
+  for (std::uint64_t seed : seeds) {
+    const PathCase pc{N, R, P, seed};
+    const CompressionResult& j = jammed(N, R, P, seed);
+    if (!j.converged) {
+      if (!skip_unjammed) ADD_FAILURE() << seed_label(pc) << ": " << j.message;
+      std::printf("[ measured ] %s: compression failed (%s), seed skipped\n", seed_label(pc).c_str(), j.message.c_str());
+      continue;
+    }
+    const PathResult r = follow_path(
+        j.packing, path_options(PathKind::pressure, P, 0.02, dilatancy_stencil_points(centres, h), SampleDetail::moduli));
+    tally.add(r, seed_label(pc));
+    if (!r.completed) continue;
+    check_dilatancy(r, P, centres, h, low_pressure, seed_label(pc), st);
+  }
+  tally.expect_most(case_label(N, R, P));
+  std::printf("[ measured ] dilatancy %s: %d samples max rel %.1e (+%d in short families: max deviation %.1e, "
+              "max deviation * extent / P %.2f) | %d stencils (%d split) max rel path %.1e exact Eq. (6) %.1e\n",
+              case_label(N, R, P).c_str(), st.samples, st.max_rel_lr, st.samples_short, st.max_dev_short,
+              st.max_c_short, st.stencils, st.stencils_split, st.max_rel_fd, st.max_rel_exact);
+  return st;
+}
+
 }  // namespace phigamma::test

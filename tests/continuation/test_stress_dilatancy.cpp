@@ -62,26 +62,7 @@ class Dilatancy : public ::testing::TestWithParam<Case> {};
 TEST_P(Dilatancy, StressRatioEqualsDilatancy) {
   const Case& c = GetParam();
   const bool low = c.P <= 1e-7;
-  const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
-  const double h = 1e-4;
-  test::SeedTally tally;
-  test::DilatancyStats st;
-  for (std::uint64_t seed : c.seeds) {
-    const test::PathCase pc{c.N, c.R, c.P, seed};
-    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
-    ASSERT_TRUE(j.converged) << j.message;
-    const PathResult r =
-        follow_path(j.packing, test::path_options(PathKind::pressure, c.P, 0.02,
-                                                  test::dilatancy_stencil_points(centres, h), SampleDetail::moduli));
-    tally.add(r, test::seed_label(pc));
-    if (!r.completed) continue;
-    test::check_dilatancy(r, c.P, centres, h, low, test::seed_label(pc), st);
-  }
-  tally.expect_most(test::case_label(c.N, c.R, c.P));
-  std::printf("[ measured ] dilatancy %s: %d samples max rel %.1e (+%d in short families: max deviation %.1e, "
-              "max deviation * extent / P %.2f) | %d stencils (%d split) max rel path %.1e exact Eq. (6) %.1e\n",
-              test::case_label(c.N, c.R, c.P).c_str(), st.samples, st.max_rel_lr, st.samples_short,
-              st.max_dev_short, st.max_c_short, st.stencils, st.stencils_split, st.max_rel_fd, st.max_rel_exact);
+  const test::DilatancyStats st = test::dilatancy_case(c.N, c.R, c.P, c.seeds, low, false);
   // Most stencils must fall inside one family, or the path differences test nothing; at low
   // pressure some samples must be in long families.
   EXPECT_GT(st.stencils, st.stencils_split);

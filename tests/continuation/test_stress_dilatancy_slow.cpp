@@ -64,30 +64,7 @@ class DilatancySlow : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DilatancySlow, StressRatioEqualsDilatancyN16) {
   const Case c = GetParam();
-  const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
-  const double h = 1e-4;
-  test::SeedTally tally;
-  test::DilatancyStats st;
-  for (std::uint64_t seed : kSeeds) {
-    const test::PathCase pc{c.N, c.R, c.P, seed};
-    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
-    if (!j.converged) {
-      std::printf("[ measured ] %s: compression failed (%s), seed skipped\n", test::seed_label(pc).c_str(),
-                  j.message.c_str());
-      continue;
-    }
-    const PathResult r =
-        follow_path(j.packing, test::path_options(PathKind::pressure, c.P, 0.02,
-                                                  test::dilatancy_stencil_points(centres, h), SampleDetail::moduli));
-    tally.add(r, test::seed_label(pc));
-    if (!r.completed) continue;
-    test::check_dilatancy(r, c.P, centres, h, true, test::seed_label(pc), st);
-  }
-  tally.expect_most(test::case_label(c.N, c.R, c.P));
-  std::printf("[ measured ] dilatancy %s: %d samples max rel %.1e (+%d in short families: max deviation %.1e, "
-              "max deviation * extent / P %.2f) | %d stencils (%d split) max rel path %.1e exact Eq. (6) %.1e\n",
-              test::case_label(c.N, c.R, c.P).c_str(), st.samples, st.max_rel_lr, st.samples_short,
-              st.max_dev_short, st.max_c_short, st.stencils, st.stencils_split, st.max_rel_fd, st.max_rel_exact);
+  const test::DilatancyStats st = test::dilatancy_case(c.N, c.R, c.P, kSeeds, true, true);
   EXPECT_GT(st.stencils, st.stencils_split);
   EXPECT_GE(st.samples, 10);
 }
