@@ -697,7 +697,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   rec.phi = packing_fraction(at_lo.p);
   rec.P = at_lo.e.P;
   rec.family_before = m_res.families.back().id;
-  const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma, G0 = linear_G(at_lo.p, *m_fam);
+  const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma;
   const Network old_network = primary_cell_network(m_fam->network(), at_lo.p);
   // The cage closes between lo and hi (< locate_tol apart). At hi the rattler, relaxed to force
   // balance, presses on every wall of its cage (at lo it touches only the wall FIRE stopped at):
@@ -714,9 +714,9 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     Network backbone = network_of(backbone_terms(near, floppy));
     fam2 = FrozenNetwork(touching, std::move(backbone), std::move(floppy), m_opt.linear_algebra);
   }
-  Point np;
   const bool stable = fam2.stability(touching, m_opt.kind, fam2.evaluate(touching)) > 1e-12;
-  if (stable && fam2.correct(touching, m_opt.kind, m_opt.P_target).converged) {
+  const bool point = stable && fam2.correct(touching, m_opt.kind, m_opt.P_target).converged;
+  if (point) {
     // A rattler pressed on its cage that stays a rattler changes no term of the network: the
     // family goes on (the disk map recorded 9 such "point changes" that changed nothing, and
     // whether the caging that followed ~3e-11 later was one with them depended on the steps).
@@ -729,12 +729,16 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
       cur = make_point(touching);
       return true;
     }
-    end_family(at_lo, static_cast<int>(m_res.events.size()));
+  }
+  // An event: G of the old family (a linear response, not needed above), and the family ends.
+  const double G0 = linear_G(at_lo.p, *m_fam);
+  end_family(at_lo, static_cast<int>(m_res.events.size()));
+  Point np;
+  if (point) {
     set_family(fam2);
     np = make_point(touching);
     rec.point = true;
   } else {
-    end_family(at_lo, static_cast<int>(m_res.events.size()));
     Packing after = caged.p;
     relax(after, m_opt.relax);
     if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target, m_opt.compression()).packing;
