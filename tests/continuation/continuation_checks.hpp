@@ -344,6 +344,12 @@ inline RawNetwork raw_network(const Network& canonical, const Packing& at) {
   return out;
 }
 
+/// The frozen family of a network in a state of it, its rattlers and sliders found afresh: a
+/// recorded family rebuilt from its first state.
+inline FrozenNetwork frozen_family(const Packing& state, const Network& net) {
+  return FrozenNetwork(state, net, find_floppy_particles(state, frozen_terms(state, net.terms, true)));
+}
+
 /// A state of the frozen family `fam` at tau_before + dtau, reached from `before` like the engine
 /// does (tangent predictor, Newton corrector); nullopt where the corrector finds no state.
 inline std::optional<Packing> family_state_at(const FrozenNetwork& fam, const Packing& before, PathKind kind,
@@ -487,9 +493,7 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
     ASSERT_TRUE(raw.ok) << where << ": a term of the family's network does not touch in its first state (see the event that began the family)";
     const Network& net = raw.network;
     ASSERT_TRUE(canonical_network(net, fb.first_state) == fb.network) << where;
-    const FloppyParticles floppy =
-        find_floppy_particles(fb.first_state, frozen_terms(fb.first_state, net.terms, true));
-    const FrozenNetwork fam(fb.first_state, net, floppy);
+    const FrozenNetwork fam = frozen_family(fb.first_state, net);
     {
       // Every term touches in the family's first state (r - sigma_AB < kTolBoundary), except the
       // terms the event that began the family added: those are checked at that event, to what its
@@ -747,8 +751,7 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
         const FamilyRecord& fa = r.families[ev.family_after];
         const RawNetwork raw_a = raw_network(fa.network, fa.first_state);
         ASSERT_TRUE(raw_a.ok) << where << ": a term of the new family does not touch in its first state";
-        const FrozenNetwork fam_a(fa.first_state, raw_a.network,
-                                  find_floppy_particles(fa.first_state, frozen_terms(fa.first_state, raw_a.network.terms, true)));
+        const FrozenNetwork fam_a = frozen_family(fa.first_state, raw_a.network);
         const double back = ev.tau - path_parameter(fa.first_state, kind);
         if (const std::optional<Packing> at = family_state_at(fam_a, fa.first_state, kind, P_t, back)) {
           const double U_at = fam_a.evaluate(*at).U;
