@@ -914,10 +914,67 @@ inline void check_dilatancy(const PathResult& r, double P_t, const std::vector<d
               label.c_str(), n, max_lr, n_short, max_dev_short, max_c_short, used, split, max_fd, max_ex);
 }
 
+/// The jammed start packing of one seed of a case, or nullptr: a failed compression is a test
+/// failure, or a skipped seed (with a line) if skip_unjammed (the slow N = 16 seeds, where the
+/// compression protocol's FIRE stalls for some seeds; not under test there).
+inline const Packing* start_packing(const PathCase& pc, bool skip_unjammed) {
+  const CompressionResult& j = jammed(pc.N, pc.R, pc.P, pc.seed);
+  if (j.converged) return &j.packing;
+  if (!skip_unjammed) ADD_FAILURE() << seed_label(pc) << ": " << j.message;
+  std::printf("[ measured ] %s: compression failed (%s), seed skipped\n", seed_label(pc).c_str(), j.message.c_str());
+  return nullptr;
+}
+
+/// The pressure-balance case of the fast and slow tests: a fixed-P path (gamma 0 -> tau_end,
+/// P_t = P) of every seed, keeping the sample states, checked by check_records and
+/// check_pressure_balance; the tally of completed paths must hold most seeds.
+inline BalanceStats pressure_balance_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
+                                          double tau_end, const std::vector<double>& sample_at, bool skip_unjammed) {
+  SeedTally tally;
+  BalanceStats st;
+  for (std::uint64_t seed : seeds) {
+    const PathCase pc{N, R, P, seed};
+    const Packing* start = start_packing(pc, skip_unjammed);
+    if (start == nullptr) continue;
+    EngineOptions o = path_options(PathKind::pressure, P, tau_end, sample_at, SampleDetail::basic);
+    o.keep_sample_states = true;
+    const PathResult r = follow_path(*start, o);
+    tally.add(r, seed_label(pc));
+    if (!r.completed) continue;
+    check_records(r, PathKind::pressure, seed_label(pc));
+    check_pressure_balance(r, P, seed_label(pc), st);
+  }
+  tally.expect_most(case_label(N, R, P));
+  return st;
+}
+
+/// The decomposition case of the fast and slow tests: a fixed-P path (gamma 0 -> 0.02, P_t = P) of
+/// every seed with SampleDetail::decomposition, checked by check_decomposition; the tally of
+/// completed paths must hold most seeds.
+inline DecompositionStats decomposition_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
+                                             bool skip_unjammed) {
+  SeedTally tally;
+  DecompositionStats st;
+  for (std::uint64_t seed : seeds) {
+    const PathCase pc{N, R, P, seed};
+    const Packing* start = start_packing(pc, skip_unjammed);
+    if (start == nullptr) continue;
+    const PathResult r =
+        follow_path(*start, path_options(PathKind::pressure, P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::decomposition));
+    tally.add(r, seed_label(pc));
+    if (!r.completed) continue;
+    check_decomposition(r, seed_label(pc), st);
+  }
+  tally.expect_most(case_label(N, R, P));
+  std::printf("[ measured ] decomposition %s: %d samples (+%d at folds), max |G1+G2+G3-G| / scale %.2e, "
+              "/ |G| %.2e, min G3 / scale %.1e\n",
+              case_label(N, R, P).c_str(), st.samples, st.at_folds, st.max_rel, st.max_rel_G, st.min_G3_over_scale);
+  return st;
+}
+
 /// The dilatancy case of the fast and slow tests: a fixed-P path (gamma 0 -> 0.02, P_t = P) of
 /// every seed, sampled on stencils of step 1e-4 around gamma = 0.004 ... 0.016 and checked by
-/// check_dilatancy; the tally of completed paths must hold most seeds. A seed whose compression
-/// fails is a test failure, or skipped with a line if skip_unjammed (the slow N = 16 seeds).
+/// check_dilatancy; the tally of completed paths must hold most seeds.
 inline DilatancyStats dilatancy_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
                                      bool low_pressure, bool skip_unjammed) {
   const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
@@ -926,14 +983,10 @@ inline DilatancyStats dilatancy_case(int N, double R, double P, const std::vecto
   DilatancyStats st;
   for (std::uint64_t seed : seeds) {
     const PathCase pc{N, R, P, seed};
-    const CompressionResult& j = jammed(N, R, P, seed);
-    if (!j.converged) {
-      if (!skip_unjammed) ADD_FAILURE() << seed_label(pc) << ": " << j.message;
-      std::printf("[ measured ] %s: compression failed (%s), seed skipped\n", seed_label(pc).c_str(), j.message.c_str());
-      continue;
-    }
+    const Packing* start = start_packing(pc, skip_unjammed);
+    if (start == nullptr) continue;
     const PathResult r = follow_path(
-        j.packing, path_options(PathKind::pressure, P, 0.02, dilatancy_stencil_points(centres, h), SampleDetail::moduli));
+        *start, path_options(PathKind::pressure, P, 0.02, dilatancy_stencil_points(centres, h), SampleDetail::moduli));
     tally.add(r, seed_label(pc));
     if (!r.completed) continue;
     check_dilatancy(r, P, centres, h, low_pressure, seed_label(pc), st);

@@ -22,21 +22,7 @@ class PressurePath : public ::testing::TestWithParam<Case> {};
 
 TEST_P(PressurePath, StatesAreForceBalancedAtTheTargetPressure) {
   const Case& c = GetParam();
-  test::SeedTally tally;
-  test::BalanceStats st;
-  for (std::uint64_t seed : c.seeds) {
-    const test::PathCase pc{c.N, c.R, c.P, seed};
-    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
-    ASSERT_TRUE(j.converged) << j.message;
-    EngineOptions o = test::path_options(PathKind::pressure, c.P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::basic);
-    o.keep_sample_states = true;
-    const PathResult r = follow_path(j.packing, o);
-    tally.add(r, test::seed_label(pc));
-    if (!r.completed) continue;
-    test::check_records(r, PathKind::pressure, test::seed_label(pc));
-    test::check_pressure_balance(r, c.P, test::seed_label(pc), st);
-  }
-  tally.expect_most(test::case_label(c.N, c.R, c.P));
+  const test::BalanceStats st = test::pressure_balance_case(c.N, c.R, c.P, c.seeds, 0.02, {0.005, 0.01, 0.015}, false);
   EXPECT_GT(st.states, 0);
 }
 

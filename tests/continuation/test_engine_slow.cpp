@@ -29,24 +29,8 @@ class PressurePathSlow : public ::testing::TestWithParam<Case> {};
 
 TEST_P(PressurePathSlow, StatesAreForceBalancedAtTheTargetPressureN16) {
   const Case c = GetParam();
-  test::SeedTally tally;
-  test::BalanceStats st;
-  for (std::uint64_t seed : kSeeds) {
-    const test::PathCase pc{c.N, c.R, c.P, seed};
-    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
-    if (!j.converged) {
-      tally.no_start(j, test::seed_label(pc));
-      continue;
-    }
-    EngineOptions o = test::path_options(PathKind::pressure, c.P, 0.05, {0.01, 0.02, 0.03, 0.04}, SampleDetail::basic);
-    o.keep_sample_states = true;
-    const PathResult r = follow_path(j.packing, o);
-    tally.add(r, test::seed_label(pc));
-    if (!r.completed) continue;
-    test::check_records(r, PathKind::pressure, test::seed_label(pc));
-    test::check_pressure_balance(r, c.P, test::seed_label(pc), st);
-  }
-  tally.expect_most(test::case_label(c.N, c.R, c.P));
+  const test::BalanceStats st =
+      test::pressure_balance_case(c.N, c.R, c.P, kSeeds, 0.05, {0.01, 0.02, 0.03, 0.04}, true);
   EXPECT_GT(st.states, 0);
 }
 

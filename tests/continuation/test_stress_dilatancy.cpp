@@ -18,23 +18,7 @@ class Decomposition : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Decomposition, TermsSumToTheLinearResponseG) {
   const Case& c = GetParam();
-  test::SeedTally tally;
-  test::DecompositionStats st;
-  for (std::uint64_t seed : c.seeds) {
-    const test::PathCase pc{c.N, c.R, c.P, seed};
-    const CompressionResult& j = test::jammed(c.N, c.R, c.P, seed);
-    ASSERT_TRUE(j.converged) << j.message;
-    const PathResult r = follow_path(
-        j.packing, test::path_options(PathKind::pressure, c.P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::decomposition));
-    tally.add(r, test::seed_label(pc));
-    if (!r.completed) continue;
-    test::check_decomposition(r, test::seed_label(pc), st);
-  }
-  tally.expect_most(test::case_label(c.N, c.R, c.P));
-  std::printf("[ measured ] decomposition %s: %d samples (+%d at folds), max |G1+G2+G3-G| / scale %.2e, "
-              "/ |G| %.2e, min G3 / scale %.1e\n",
-              test::case_label(c.N, c.R, c.P).c_str(), st.samples, st.at_folds, st.max_rel, st.max_rel_G,
-              st.min_G3_over_scale);
+  const test::DecompositionStats st = test::decomposition_case(c.N, c.R, c.P, c.seeds, false);
   EXPECT_GT(st.samples, 0);
 }
 
