@@ -177,6 +177,18 @@ class Engine {
   double linear_G(const Packing& p, const FrozenNetwork& fam);
   /// Complete an event record with the state after it (in the current family) and the changes
   /// from the state before (U0, S0, G0, old_network), and append it.
+  /// The record of an event of `kind` at pt (the state before the change), in the current family.
+  EventRecord event_at(const Point& pt, EventKind kind) const {
+    EventRecord rec;
+    rec.kind = kind;
+    rec.tau = pt.tau;
+    rec.before = pt.p;
+    rec.gamma = pt.p.box.gamma;
+    rec.phi = packing_fraction(pt.p);
+    rec.P = pt.e.P;
+    rec.family_before = m_res.families.back().id;
+    return rec;
+  }
   void push_event(EventRecord rec, const Point& after, double U0, double S0, double G0,
                   const Network& old_network);
   // --- events
@@ -689,14 +701,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     }
   }
   // At lo the rattler still fits, touching its cage: the true contacts there define the network.
-  EventRecord rec;
-  rec.kind = EventKind::contact_close;
-  rec.tau = at_lo.tau;
-  rec.before = at_lo.p;
-  rec.gamma = at_lo.p.box.gamma;
-  rec.phi = packing_fraction(at_lo.p);
-  rec.P = at_lo.e.P;
-  rec.family_before = m_res.families.back().id;
+  EventRecord rec = event_at(at_lo, EventKind::contact_close);
   const double U0 = at_lo.e.U, S0 = at_lo.e.Sigma;
   const Network old_network = primary_cell_network(m_fam->network(), at_lo.p);
   // The cage closes between lo and hi (< locate_tol apart). At hi the rattler, relaxed to force
@@ -865,22 +870,16 @@ bool Engine::relax_after_jump(Packing& past) {
 }
 
 bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next) {
-  EventRecord rec;
   // The roots of the set are within simultaneous_tol, where their order is round-off (it made
   // the name of the same change depend on the steps in 12 columns of the N = 6, R = 2 map): the
   // event is named by the first kind present of contact_open, contact_close, type_change, and a
   // term event simultaneous with an instability names it (at unjamming on a fixed-phi path every
   // contact opens where lambda_min touches zero).
-  rec.kind = EventKind::instability;
+  EventKind kind = EventKind::instability;
   for (const TestFunction& f : set) {
-    if (f.kind != EventKind::instability && (rec.kind == EventKind::instability || f.kind < rec.kind)) rec.kind = f.kind;
+    if (f.kind != EventKind::instability && (kind == EventKind::instability || f.kind < kind)) kind = f.kind;
   }
-  rec.tau = ev.tau;
-  rec.before = ev.p;
-  rec.gamma = ev.p.box.gamma;
-  rec.phi = packing_fraction(ev.p);
-  rec.P = ev.e.P;
-  rec.family_before = m_res.families.back().id;
+  EventRecord rec = event_at(ev, kind);
   const double U0 = ev.e.U, S0 = ev.e.Sigma, G0 = linear_G(ev.p, *m_fam);
   const Network old_network = primary_cell_network(m_fam->network(), ev.p);
   bool instability = false;
