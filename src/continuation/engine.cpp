@@ -121,7 +121,10 @@ class Engine {
   /// EngineOptions::interpolate_samples. False if that is not possible or not accurate enough.
   bool interpolated_samples(const Point& cur, const Point& nxt, const std::vector<double>& taus,
                             std::vector<Sample>& out);
-  Point make_point(Packing p);
+  /// The point of a solved state: evaluation, tangent, test functions. Without `with_stability`
+  /// the instability test function is NaN (no lambda_min: the root finder of a term's event needs
+  /// only that term's value and rate).
+  Point make_point(Packing p, bool with_stability = true);
   bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
   /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
   /// over the largest contact force, and for pressure paths also |P - P_t| / P_t.
@@ -366,11 +369,11 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
   return true;
 }
 
-Point Engine::make_point(Packing p) {
+Point Engine::make_point(Packing p, bool with_stability) {
   Point pt;
   pt.tau = path_parameter(p, m_opt.kind);
   pt.e = evaluation(p);
-  pt.t = m_fam->tangent(p, m_opt.kind, pt.e);
+  pt.t = m_fam->tangent(p, m_opt.kind, pt.e, with_stability);
   pt.tests = test_functions(p, *m_fam, pt.e, pt.t);
   pt.p = std::move(p);
   return pt;
@@ -512,7 +515,7 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, const
       return seen[tau] = {-1.0, kNaN};
     }
     solved[tau] = *p;
-    Point pt = make_point(std::move(*p));
+    Point pt = make_point(std::move(*p), f.kind == EventKind::instability);
     pt.tau = tau;
     const ValueRate v = lookup(pt);
     if (std::isfinite(v.value) && v.value > 0) {

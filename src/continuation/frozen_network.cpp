@@ -303,7 +303,8 @@ CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_targe
   return res;
 }
 
-Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
+Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e,
+                               bool with_min_eigenvalue) const {
   Tangent t;
   const int n = static_cast<int>(m_dofs.size());
   const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
@@ -329,13 +330,13 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
   if (m_sparse) {
     const GaugedSparseMatrix K = sparse_stability_matrix(p, kind, e, e.P);
     x = K.solve(rhs);
-    t.min_eigenvalue = K.min_eigenvalue();
+    t.min_eigenvalue = with_min_eigenvalue ? K.min_eigenvalue() : std::numeric_limits<double>::quiet_NaN();
   } else if (n_zero == 2 && n > 0) {
     // The gauge modes are the translations, exact null vectors: one LDLT in their complement,
     // and lambda_min from the eigenvalues alone (no eigenvectors: several times cheaper).
     const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
     x = gauged_solve(K, rhs, translation_gauge(kind)).col(0);
-    t.min_eigenvalue = gauged_min_eigenvalue(K, n_zero);
+    t.min_eigenvalue = with_min_eigenvalue ? gauged_min_eigenvalue(K, n_zero) : std::numeric_limits<double>::quiet_NaN();
   } else {
     const GaugedSolve s = gauged_solve(stability_matrix(p, kind, e, e.P), rhs, n_zero);
     x = s.x.col(0);

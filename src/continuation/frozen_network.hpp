@@ -79,8 +79,10 @@ class FrozenNetwork {
   /// `quick_floor` (states whose last digits nothing decides, such as grid samples).
   CorrectorResult correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end = nullptr,
                           bool quick_floor = false) const;
-  /// Tangent d/dtau (tau = gamma for pressure and phi paths, phi for gamma paths).
-  Tangent tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
+  /// Tangent d/dtau (tau = gamma for pressure and phi paths, phi for gamma paths). Without
+  /// `with_min_eigenvalue`, Tangent::min_eigenvalue is NaN where it would cost a decomposition of
+  /// its own (most of the tangent's cost at small N).
+  Tangent tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e, bool with_min_eigenvalue = true) const;
   /// Move p by dtau along the tangent (affine map plus non-affine displacement).
   static void predict(Packing& p, PathKind kind, const Tangent& t, double dtau);
   /// Smallest non-trivial eigenvalue of H (gamma, phi paths) or of the enthalpy Hessian
