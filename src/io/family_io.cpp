@@ -1,6 +1,7 @@
 // Families and events of the continuation engine in HDF5 (FORMATS.md, "Family file").
 #include "io/family_io.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -99,6 +100,23 @@ void write_events(const H5::Group& g, const std::vector<EventRecord>& ev, const 
   icolumn("n_added", [](const EventRecord& e) { return static_cast<std::int64_t>(e.added.size()); });
   icolumn("n_removed", [](const EventRecord& e) { return static_cast<std::int64_t>(e.removed.size()); });
   icolumn("n_retyped", [](const EventRecord& e) { return static_cast<std::int64_t>(e.retyped.size()); });
+  // The changed terms themselves, one row each: event, list (0 added, 1 removed, 2 retyped), then
+  // the term state A, B, a, m1, m2, interior, end.
+  std::vector<std::array<std::int64_t, 9>> rows;
+  for (std::size_t k = 0; k < ev.size(); ++k) {
+    const std::vector<TermState>* lists[] = {&ev[k].added, &ev[k].removed, &ev[k].retyped};
+    for (int l = 0; l < 3; ++l) {
+      for (const TermState& t : *lists[l]) {
+        rows.push_back({static_cast<std::int64_t>(k), l, t.key.A, t.key.B, t.key.a, t.key.shift.m1, t.key.shift.m2,
+                        t.interior ? 1 : 0, t.end});
+      }
+    }
+  }
+  h5::Int64Matrix terms(static_cast<Eigen::Index>(rows.size()), 9);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (int c = 0; c < 9; ++c) terms(static_cast<Eigen::Index>(r), c) = rows[r][c];
+  }
+  h5::write_int64_matrix(g, "terms", terms);
   auto stored = [&](std::size_t k) { return with_state == nullptr || (*with_state)[k] != 0; };
   icolumn("has_state", [&](const EventRecord& e) { return stored(&e - ev.data()) ? 1 : 0; });
   const H5::Group states = h5::require_group(g, "states");
@@ -177,7 +195,10 @@ void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& 
   for (const std::string& n : names) col.push_back(h5::read_double_dataset(eg, n));
   const auto before = h5::read_int64_dataset(eg, "family_before");
   const auto after = h5::read_int64_dataset(eg, "family_after");
+  const h5::Int64Matrix terms = h5::has_dataset(eg, "terms") ? h5::read_int64_matrix(eg, "terms") : h5::Int64Matrix(0, 9);
+  if (terms.rows() > 0 && terms.cols() != 9) throw std::runtime_error("events/terms needs 9 columns in " + h5::describe(eg));
   const H5::Group states = h5::open_group(eg, "states");
+  const std::size_t first = events.size();
   for (std::size_t k = 0; k < kind.size(); ++k) {
     EventRecord e;
     e.kind = event_kind_from_string(kind[k]);
@@ -200,6 +221,19 @@ void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& 
     e.before = read_packing(h5::open_group(sk, "before"));
     e.after = read_packing(h5::open_group(sk, "after"));
     events.push_back(std::move(e));
+  }
+  for (Eigen::Index r = 0; r < terms.rows(); ++r) {
+    const std::int64_t k = terms(r, 0), l = terms(r, 1);
+    if (k < 0 || k >= static_cast<std::int64_t>(kind.size()) || l < 0 || l > 2) {
+      throw std::runtime_error("events/terms row " + std::to_string(r) + " out of range in " + h5::describe(eg));
+    }
+    TermState t;
+    t.key = {static_cast<int>(terms(r, 2)), static_cast<int>(terms(r, 3)), static_cast<int>(terms(r, 4)),
+             {static_cast<int>(terms(r, 5)), static_cast<int>(terms(r, 6))}};
+    t.interior = terms(r, 7) != 0;
+    t.end = static_cast<int>(terms(r, 8));
+    EventRecord& e = events[first + static_cast<std::size_t>(k)];
+    (l == 0 ? e.added : l == 1 ? e.removed : e.retyped).push_back(t);
   }
 }
 

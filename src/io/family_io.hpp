@@ -18,7 +18,9 @@ namespace phigamma {
 /// `rattlers`; family attributes `G0`, `eta`, `G0_err`, `eta_err`, `G0_nonaffine`,
 /// `eta_nonaffine`, the gamma / phi / P ranges and the packing at the family's start
 /// (`start_state`); event datasets `gamma_after`, `phi_after`, `P_after`, `tau`,
-/// `family_before`, `family_after`, `n_added`, `n_removed`, `n_retyped`.
+/// `family_before`, `family_after`, `n_added`, `n_removed`, `n_retyped`, and `terms` (int64, one
+/// row per changed term: event, list 0 added / 1 removed / 2 retyped, A, B, a, m1, m2, interior,
+/// end).
 /// `with_state` (if given, one flag per event) limits the before / after packings to the flagged
 /// events (maps: the events of the jamming line), recorded in the int64 dataset `has_state`.
 void write_families_and_events(const H5::Group& root, const std::vector<FamilyRecord>& families,
@@ -26,9 +28,9 @@ void write_families_and_events(const H5::Group& root, const std::vector<FamilyRe
                                const std::vector<char>* with_state = nullptr);
 
 /// Read back what write_families_and_events wrote (used to resume interrupted maps). The
-/// networks of the families are not stored, only their signatures; added / removed / retyped
-/// terms of events are not restored (only their counts are stored). Throws std::runtime_error
-/// on a malformed group.
+/// networks of the families are not stored, only their signatures; the added / removed /
+/// retyped terms of events come from `terms` (empty in files written before it existed).
+/// Throws std::runtime_error on a malformed group.
 void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& families,
                               std::vector<EventRecord>& events);
 

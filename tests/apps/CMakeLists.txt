@@ -28,3 +28,13 @@ if(PHIGAMMA_SYSTEM_PYTHON)
                    ${PROJECT_SOURCE_DIR}/apps/plot_ensemble.py ${ENSEMBLE_DIR})
   set_tests_properties(figures.plot_ensemble PROPERTIES FIXTURES_REQUIRED ensemble_reference TIMEOUT 300 LABELS figures)
 endif()
+
+# map: killed with SIGKILL after a few columns and resumed, the same file as an uninterrupted run
+# (compared by compare_h5.py with the Debian python3 and h5py; skipped without them).
+if(PHIGAMMA_SYSTEM_PYTHON)
+  add_test(NAME apps.map_resume
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_map_resume.sh $<TARGET_FILE:phigamma> ${PHIGAMMA_SYSTEM_PYTHON}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/compare_h5.py ${CMAKE_CURRENT_SOURCE_DIR}/map_small.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/map_resume)
+  set_tests_properties(apps.map_resume PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
