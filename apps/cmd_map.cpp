@@ -113,6 +113,7 @@ void add_map(CLI::App& app, const Context& ctx) {
     Progress bar(cfg.method == "continuation" ? "columns" : "brute force", cfg.n_gamma);
     long events = 0;
     compute_columns(cfg, line, phi, todo, [&](int k, MapColumn&& col) {
+      compact_column(col);  // what the map keeps; a resumed column then holds the same
       write_column_checkpoint(column_checkpoint_path(dir, k), col);
       events += static_cast<long>(col.path.events.size());
       columns[k] = std::move(col);

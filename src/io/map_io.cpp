@@ -191,7 +191,9 @@ void write_column_checkpoint(const std::string& path, const MapColumn& c) {
     h5::write_string_attribute(f, "path_message", c.path.message);
     h5::write_int64_attribute(f, "steps", c.path.steps);
     h5::write_int64_attribute(f, "rejected_steps", c.path.rejected_steps);
-    write_families_and_events(f, c.path.families, c.path.events);
+    std::vector<char> with_state;  // compacted columns (see compact_column) keep no event states
+    for (const EventRecord& e : c.path.events) with_state.push_back(e.before.N() > 0 ? 1 : 0);
+    write_families_and_events(f, c.path.families, c.path.events, &with_state);
     h5::close_file(f);
   }
   out.commit();

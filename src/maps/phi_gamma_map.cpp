@@ -168,6 +168,16 @@ MapColumn compute_column(const MapConfig& cfg, const JammingLine& line, int k, c
   return c;
 }
 
+void compact_column(MapColumn& c) {
+  for (FamilyRecord& f : c.path.families) {
+    if (f.samples.size() > 2) f.samples.erase(f.samples.begin() + 1, f.samples.end() - 1);
+    f.sample_states.clear();
+    f.first_state = Packing{};
+  }
+  for (EventRecord& e : c.path.events) e.before = e.after = Packing{};
+  c.path.final_state = Packing{};
+}
+
 void compute_columns(const MapConfig& cfg, const JammingLine& line, const Eigen::VectorXd& phi,
                      const std::vector<char>& todo, const std::function<bool(int, MapColumn&&)>& done) {
   std::vector<int> queue;
@@ -187,19 +197,13 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
   m.gamma = gamma;
   m.merged.completed = true;
   std::map<std::string, int> id_of;
-  // Merge one path: families by signature, events renumbered.
-  // Column families keep only their end samples and no start state: the grid values are in /P,
-  // and keeping every grid sample would make a 401 x 401 map file ~30 MB.
-  auto merge = [&](const PathResult& path, bool column) -> std::vector<int> {
+  // Merge one path (the columns compacted): families by signature, events renumbered.
+  auto merge = [&](const PathResult& path) -> std::vector<int> {
     std::vector<int> map_id(path.families.size(), -1);
     const int event_offset = static_cast<int>(m.merged.events.size());
     for (std::size_t f = 0; f < path.families.size(); ++f) {
       FamilyRecord rec = path.families[f];
       rec.sample_states.clear();
-      if (column) {
-        if (rec.samples.size() > 2) rec.samples.erase(rec.samples.begin() + 1, rec.samples.end() - 1);
-        rec.first_state = Packing{};
-      }
       auto it = id_of.find(rec.signature);
       if (it == id_of.end()) {
         FamilyRecord copy = std::move(rec);
@@ -233,14 +237,15 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
     }
     return map_id;
   };
-  const std::vector<int> line_ids = merge(line.path, false);
+  const std::vector<int> line_ids = merge(line.path);
   for (int& f : line.family) f = f >= 0 ? line_ids[f] : -1;
   const int ng = static_cast<int>(gamma.size()), np = static_cast<int>(phi.size());
   m.P = Eigen::MatrixXd::Constant(ng, np, kNaN);
   m.family = decltype(m.family)::Constant(ng, np, -1);
   for (int k = 0; k < ng; ++k) {
     MapColumn& c = columns[k];
-    merge(c.path, true);
+    compact_column(c);
+    merge(c.path);
     for (int j = 0; j < np; ++j) {
       m.P(k, j) = c.P[j];
       if (c.signature[j].empty()) continue;

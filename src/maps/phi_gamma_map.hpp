@@ -80,6 +80,13 @@ Eigen::VectorXd phi_grid(const MapConfig& cfg, const JammingLine& line);
 /// Column k: compress from the line's state at gamma_k through the grid phi.
 MapColumn compute_column(const MapConfig& cfg, const JammingLine& line, int k, const Eigen::VectorXd& phi);
 
+/// Reduce a column to what the map keeps of it (and what its checkpoint stores): the two end
+/// samples of each family, without start or sample states, and events without their before /
+/// after packings. The grid values are in MapColumn::P; every grid sample and event state of a
+/// 401 x 401 map would make its file ~30 MB, and writing them to the checkpoints took half as
+/// long as computing the columns.
+void compact_column(MapColumn& c);
+
 /// Compute the columns k with todo[k] on cfg.threads threads; `done(k, column)` is called for
 /// each finished column, one call at a time (in completion order); returning false stops the
 /// run after the columns in flight.
