@@ -11,14 +11,22 @@ rm -rf "$dir" && mkdir -p "$dir" || fail "cannot make $dir"
 
 "$bin" map "$config" -o "$dir/whole.h5" --fresh > "$dir/whole.out" 2> "$dir/whole.err" || fail "the uninterrupted run failed: $(cat "$dir/whole.err")"
 
-"$bin" map "$config" -o "$dir/killed.h5" --fresh > "$dir/first.out" 2> "$dir/first.err" &
-pid=$!
+# The columns take ~25 ms each: on a busy machine the run can finish between two looks at its
+# checkpoints. It runs at the lowest priority, and is tried again (fresh) if it was not caught.
 saved() { ls "$dir/killed.h5.partial" 2>/dev/null | grep -c '^column_[0-9]*\.h5$'; }
-while [ "$(saved)" -lt 3 ] && kill -0 "$pid" 2>/dev/null; do sleep 0.005; done
-kill -9 "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-[ "$rc" -eq 137 ] || fail "the first run ended with $rc before it could be killed"
+rc=0
+for attempt in 1 2 3 4 5; do
+  nice -n 19 "$bin" map "$config" -o "$dir/killed.h5" --fresh > "$dir/first.out" 2> "$dir/first.err" &
+  pid=$!
+  while [ "$(saved)" -lt 3 ] && kill -0 "$pid" 2>/dev/null; do sleep 0.005; done
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid"
+  rc=$?
+  [ "$rc" -eq 137 ] && break
+  echo "attempt $attempt: the run ended with $rc before it could be killed"
+  rm -rf "$dir/killed.h5" "$dir/killed.h5.partial"
+done
+[ "$rc" -eq 137 ] || fail "the first run could not be killed before it finished (exit $rc)"
 n=$(saved)
 [ ! -e "$dir/killed.h5" ] || fail "the killed run left a map file"
 echo "killed with $n columns saved"
