@@ -244,6 +244,12 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
   m.family = decltype(m.family)::Constant(ng, np, -1);
   for (int k = 0; k < ng; ++k) {
     MapColumn& c = columns[k];
+    // Before the merge: a column without a computed path (no state on the line) has an empty,
+    // incomplete path, which would mark the map incomplete with no reason.
+    if (!c.message.empty() && m.merged.completed) {
+      m.merged.completed = false;
+      m.merged.message = "column " + std::to_string(k) + ": " + c.message;
+    }
     compact_column(c);
     merge(c.path);
     for (int j = 0; j < np; ++j) {
@@ -263,10 +269,6 @@ PhiGammaMap assemble_map(const MapConfig& cfg, const Eigen::VectorXd& phi, const
         m.merged.families.push_back(std::move(f));
       }
       m.family(k, j) = it->second;
-    }
-    if (!c.message.empty() && m.merged.completed) {
-      m.merged.completed = false;
-      m.merged.message = "column " + std::to_string(k) + ": " + c.message;
     }
   }
   m.line = std::move(line);

@@ -130,6 +130,25 @@ void check_line(double R) {
               path.events.size(), jumps);
 }
 
+// A column the line gave no state to is not computed; the map then says which column and why,
+// not an empty reason (its empty path used to mark the map incomplete first, with no message).
+TEST(Map, AnIncompleteColumnNamesItselfInTheMapMessage) {
+  const MapConfig cfg = coarse(2.0);
+  JammingLine line;
+  line.path.completed = true;
+  line.gamma = {0.0, 0.1};
+  line.phi = {std::nan(""), std::nan("")};
+  line.family = {-1, -1};
+  line.states.assign(2, Packing{});
+  const Eigen::VectorXd phi = Eigen::VectorXd::LinSpaced(5, 0.8, 0.84);
+  const Eigen::VectorXd gamma = Eigen::Map<const Eigen::VectorXd>(line.gamma.data(), 2);
+  std::vector<MapColumn> columns = {compute_column(cfg, line, 0, phi), compute_column(cfg, line, 1, phi)};
+  EXPECT_EQ(columns[0].message, "no state on the jamming line at this strain");
+  const PhiGammaMap m = assemble_map(cfg, phi, gamma, line, columns);
+  EXPECT_FALSE(m.merged.completed);
+  EXPECT_EQ(m.merged.message, "column 0: no state on the jamming line at this strain");
+}
+
 TEST(Map, JammingLineContinuousExceptAtJumpsDisks) { check_line(1.0); }
 TEST(Map, JammingLineContinuousExceptAtJumpsCirculoLines) { check_line(2.0); }
 
