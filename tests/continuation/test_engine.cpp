@@ -285,6 +285,33 @@ TEST(Engine, JumpChangesOfACompressionAtFixedGammaPassTheEventChecks) {
   EXPECT_NEAR(e.dG, -1.07e-3, 0.02e-3);
 }
 
+// N = 6, R = 2 map of seed 8 (41 x 101 grid), column gamma = 0.4: the jamming-line state. 1.4e-6
+// into the compression the family ends in a jump change. Relaxed at the fixed box without the
+// soft-mode slides, FIRE crawled for its 2e6 iterations along a nearly flat valley (curvature
+// 1.3e-11) and stopped at a residual force of 2.7e-12, above the corrector's 1e-12, and the path
+// ended there ("no stable family after a jump change"). The second relaxation slides along the
+// soft modes and ends on a stable family (~1e5 iterations).
+Packing flat_valley_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.0ec4c346cb69cp+2, 0x1.999999999999ap-2,
+      {0x1.fcb84316564p+1, 0x1.0c22c44a0b0a1p-1, 0x1.c81888da0a48bp+1, 0x1.ccb3581b0312ep+0, 0x1.cc4f020789f11p+1,
+       -0x1.98198a8c2a2f2p-7, 0x1.2296344bccd7dp+2, 0x1.b7cd6b48a4cf9p+1, -0x1.50f5058bc7383p+0, 0x1.ef470be6ae813p+0,
+       0x1.55d00190eb93ap-1, 0x1.0b13013d0fb81p-1, 0x1.c88b392b190f4p+1, 0x1.34cee7c954e6p+1, -0x1.50f510e6e953ep+0,
+       0x1.84c1483318087p+0, 0x1.0587b6b551716p+1, 0x1.d4e4758237edep+1});
+}
+
+TEST(Engine, AJumpIntoANearlyFlatValleyFindsAStableFamily) {
+  EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.886, {}, SampleDetail::moduli);
+  const PathResult r = follow_path(flat_valley_state(), o);
+  ASSERT_TRUE(r.completed) << r.message;
+  test::check_records(r, PathKind::gamma, "flat_valley");
+  test::EventStats st;
+  test::check_events(r, PathKind::gamma, 0.0, "flat_valley", st, test::check_balance | test::check_classification);
+  ASSERT_GE(st.jump, 1) << "the test is about the jump change at phi = 0.8857518";
+  EXPECT_FALSE(r.events.front().point);
+  EXPECT_NEAR(r.events.front().phi, 0.8857518, 1e-6);
+}
+
 // N = 6 disk map (seed 1), column gamma = 0.1925: the jamming-line state. Compressed at fixed gamma,
 // a rattler is caged near phi = 0.858764 and joins the network with three contacts. With short
 // steps the bisection used to stop first where the rattler presses on its cage but is still a
