@@ -925,47 +925,47 @@ inline const Packing* start_packing(const PathCase& pc, bool skip_unjammed) {
   return nullptr;
 }
 
-/// The pressure-balance case of the fast and slow tests: a fixed-P path (gamma 0 -> tau_end,
-/// P_t = P) of every seed, keeping the sample states, checked by check_records and
-/// check_pressure_balance; the tally of completed paths must hold most seeds.
-inline BalanceStats pressure_balance_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
-                                          double tau_end, const std::vector<double>& sample_at, bool skip_unjammed) {
+/// The seed loop of the fast and slow path tests: a path with options `o` from the packing of
+/// every seed jammed at P (start_packing); each completed path goes to check(path, label), and
+/// the tally of completed paths must hold most seeds.
+template <class Check>
+void for_each_seed_path(int N, double R, double P, const std::vector<std::uint64_t>& seeds, const EngineOptions& o,
+                        bool skip_unjammed, Check&& check) {
   SeedTally tally;
-  BalanceStats st;
   for (std::uint64_t seed : seeds) {
     const PathCase pc{N, R, P, seed};
     const Packing* start = start_packing(pc, skip_unjammed);
     if (start == nullptr) continue;
-    EngineOptions o = path_options(PathKind::pressure, P, tau_end, sample_at, SampleDetail::basic);
-    o.keep_sample_states = true;
     const PathResult r = follow_path(*start, o);
     tally.add(r, seed_label(pc));
-    if (!r.completed) continue;
-    check_records(r, PathKind::pressure, seed_label(pc));
-    check_pressure_balance(r, P, seed_label(pc), st);
+    if (r.completed) check(r, seed_label(pc));
   }
   tally.expect_most(case_label(N, R, P));
+}
+
+/// The pressure-balance case of the fast and slow tests: a fixed-P path (gamma 0 -> tau_end,
+/// P_t = P) of every seed, keeping the sample states, checked by check_records and
+/// check_pressure_balance.
+inline BalanceStats pressure_balance_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
+                                          double tau_end, const std::vector<double>& sample_at, bool skip_unjammed) {
+  EngineOptions o = path_options(PathKind::pressure, P, tau_end, sample_at, SampleDetail::basic);
+  o.keep_sample_states = true;
+  BalanceStats st;
+  for_each_seed_path(N, R, P, seeds, o, skip_unjammed, [&](const PathResult& r, const std::string& label) {
+    check_records(r, PathKind::pressure, label);
+    check_pressure_balance(r, P, label, st);
+  });
   return st;
 }
 
 /// The decomposition case of the fast and slow tests: a fixed-P path (gamma 0 -> 0.02, P_t = P) of
-/// every seed with SampleDetail::decomposition, checked by check_decomposition; the tally of
-/// completed paths must hold most seeds.
+/// every seed with SampleDetail::decomposition, checked by check_decomposition.
 inline DecompositionStats decomposition_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
                                              bool skip_unjammed) {
-  SeedTally tally;
   DecompositionStats st;
-  for (std::uint64_t seed : seeds) {
-    const PathCase pc{N, R, P, seed};
-    const Packing* start = start_packing(pc, skip_unjammed);
-    if (start == nullptr) continue;
-    const PathResult r =
-        follow_path(*start, path_options(PathKind::pressure, P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::decomposition));
-    tally.add(r, seed_label(pc));
-    if (!r.completed) continue;
-    check_decomposition(r, seed_label(pc), st);
-  }
-  tally.expect_most(case_label(N, R, P));
+  for_each_seed_path(N, R, P, seeds,
+                     path_options(PathKind::pressure, P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::decomposition),
+                     skip_unjammed, [&](const PathResult& r, const std::string& label) { check_decomposition(r, label, st); });
   std::printf("[ measured ] decomposition %s: %d samples (+%d at folds), max |G1+G2+G3-G| / scale %.2e, "
               "/ |G| %.2e, min G3 / scale %.1e\n",
               case_label(N, R, P).c_str(), st.samples, st.at_folds, st.max_rel, st.max_rel_G, st.min_G3_over_scale);
@@ -974,24 +974,17 @@ inline DecompositionStats decomposition_case(int N, double R, double P, const st
 
 /// The dilatancy case of the fast and slow tests: a fixed-P path (gamma 0 -> 0.02, P_t = P) of
 /// every seed, sampled on stencils of step 1e-4 around gamma = 0.004 ... 0.016 and checked by
-/// check_dilatancy; the tally of completed paths must hold most seeds.
+/// check_dilatancy.
 inline DilatancyStats dilatancy_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
                                      bool low_pressure, bool skip_unjammed) {
   const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
   const double h = 1e-4;
-  SeedTally tally;
   DilatancyStats st;
-  for (std::uint64_t seed : seeds) {
-    const PathCase pc{N, R, P, seed};
-    const Packing* start = start_packing(pc, skip_unjammed);
-    if (start == nullptr) continue;
-    const PathResult r = follow_path(
-        *start, path_options(PathKind::pressure, P, 0.02, dilatancy_stencil_points(centres, h), SampleDetail::moduli));
-    tally.add(r, seed_label(pc));
-    if (!r.completed) continue;
-    check_dilatancy(r, P, centres, h, low_pressure, seed_label(pc), st);
-  }
-  tally.expect_most(case_label(N, R, P));
+  for_each_seed_path(N, R, P, seeds,
+                     path_options(PathKind::pressure, P, 0.02, dilatancy_stencil_points(centres, h), SampleDetail::moduli),
+                     skip_unjammed, [&](const PathResult& r, const std::string& label) {
+                       check_dilatancy(r, P, centres, h, low_pressure, label, st);
+                     });
   std::printf("[ measured ] dilatancy %s: %d samples max rel %.1e (+%d in short families: max deviation %.1e, "
               "max deviation * extent / P %.2f) | %d stencils (%d split) max rel path %.1e exact Eq. (6) %.1e\n",
               case_label(N, R, P).c_str(), st.samples, st.max_rel_lr, st.samples_short, st.max_dev_short,
