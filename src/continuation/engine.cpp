@@ -799,7 +799,7 @@ bool Engine::relax_after_jump(Packing& past) {
   // Without them FIRE can crawl for its 2e6 iterations along a nearly flat valley (a rod almost
   // free to slide, curvature ~1e-11 and a residual force of 2e-12 .. 6e-12 along it) and stop
   // short of the corrector's 1e-12: 60 columns of the twenty 41 x 101 R = 2 maps of seeds 1-20,
-  // and the jamming lines of 3 of them, ended there. Only those relaxations change; the slides
+  // and 4 of their jamming lines, ended there. Only those relaxations change; the slides
   // stay off otherwise (see EngineOptions::relax).
   const Packing start = past;
   const int n_methods = m_opt.kind == PathKind::pressure ? 3 : 2;
