@@ -794,29 +794,29 @@ void Engine::push_event(EventRecord rec, const Point& after, double U0, double S
 bool Engine::relax_after_jump(Packing& past) {
   // Pressure paths: FIRE on the enthalpy (box free) relaxes and restores P_t in one go; if that
   // ends on a state whose family the corrector cannot hold, fall back to the paper's way: relax at
-  // fixed box, then the compression protocol. Other paths relax at their fixed box. The last try,
-  // where the others end with no stable family, is the fixed-box way with the soft-mode slides.
-  // Without them FIRE can crawl for its 2e6 iterations along a nearly flat valley (a rod almost
-  // free to slide, curvature ~1e-11 and a residual force of 2e-12 .. 6e-12 along it) and stop
-  // short of the corrector's 1e-12: 60 columns of the twenty 41 x 101 R = 2 maps of seeds 1-20,
-  // and 4 of their jamming lines, ended there. Only those relaxations change; the slides
-  // stay off otherwise (see EngineOptions::relax).
+  // fixed box, then the compression protocol. Other paths relax at their fixed box; if that ends
+  // where no stable family holds, they relax again with the soft-mode slides. Without them FIRE
+  // can crawl for its 2e6 iterations along a nearly flat valley (a rod almost free to slide,
+  // curvature ~1e-11 and a residual force of 2e-12 .. 6e-12 along it) and stop short of the
+  // corrector's 1e-12: 60 columns of the twenty 41 x 101 R = 2 maps of seeds 1-20 ended there.
+  // Only those relaxations change; the slides stay off otherwise (see EngineOptions::relax).
+  // Pressure paths have no such last try: given one (fixed box and compression with the slides),
+  // 4 of the 9 jamming lines of those maps that stop early went on, but the slow N = 16, R = 2,
+  // P = 1e-5 path of seed 3 went on past its failed jump to an instability that the event checks
+  // cannot re-solve 1e-8 before it (lambda_min 6e-6 at the event), as with the slides always on.
+  // Not understood yet.
   const Packing start = past;
-  const int n_methods = m_opt.kind == PathKind::pressure ? 3 : 2;
-  for (int method = 0; method < n_methods; ++method) {
+  for (int method = 0; method < 2; ++method) {
     past = start;
-    const bool slides = method == n_methods - 1;
     RelaxResult rr;
     if (m_opt.kind == PathKind::pressure && method == 0) {
       rr = relax_at_pressure(past, m_opt.P_target, m_opt.relax);
     } else {
       RelaxOptions ro = m_opt.relax;
-      if (slides) ro.soft_mode_slides = true;
+      if (m_opt.kind != PathKind::pressure && method == 1) ro.soft_mode_slides = true;
       rr = relax(past, ro);
       if (rr.converged && m_opt.kind == PathKind::pressure) {
-        CompressionOptions co = m_opt.compression();
-        if (slides) co.relax.soft_mode_slides = true;
-        const CompressionResult cr = compress_to_pressure(past, m_opt.P_target, co);
+        const CompressionResult cr = compress_to_pressure(past, m_opt.P_target, m_opt.compression());
         rr.converged = cr.converged;
         rr.jammed = cr.converged;
         rr.message = cr.message;

@@ -55,8 +55,8 @@ struct EngineOptions {
   /// minima (or the same to round-off), and the paths then met a point change with |dU| / U = 5e-10
   /// (the polish moved the state by 4e-11 along a soft mode), a sample whose recorded P was 1.2e-8
   /// off P_t, and an instability whose family the checks cannot re-solve 1e-8 before it; not
-  /// understood yet. Where the relaxations without them end with no stable family, a last one
-  /// at fixed box uses the slides (see Engine::relax_after_jump).
+  /// understood yet. Fixed-gamma and fixed-phi paths relax a second time with the slides where
+  /// the first relaxation ends with no stable family (see Engine::relax_after_jump).
   RelaxOptions relax = jump_relax_options();
   static RelaxOptions jump_relax_options() {
     RelaxOptions r;

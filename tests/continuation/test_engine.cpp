@@ -312,41 +312,6 @@ TEST(Engine, AJumpIntoANearlyFlatValleyFindsAStableFamily) {
   EXPECT_NEAR(r.events.front().phi, 0.8857518, 1e-6);
 }
 
-// N = 6, R = 2, seed 12: the state of its jamming line (P = 1e-7) at gamma = 0.75. At gamma =
-// 0.765128 a jump change's relaxations stalled: FIRE on the enthalpy at a residual of 6e-13, FIRE
-// at the fixed box after 2e6 steps at 2e-13, and the line ended there (so did the line of seed 20,
-// at the same state). At the fixed box with the soft-mode slides the packing unjams, and the
-// compression protocol jams it again on a stable family (lambda_min 3.4e-2).
-Packing stalled_line_state() {
-  return test::stored_circulo_lines(
-      2.0, 0x1.119a48bbb6c7dp+2, 0x1.8p-1,
-      {0x1.95187caefe9b1p+1, 0x1.f5acff1221e65p+0, 0x1.4ab22c8f0acc4p-2, 0x1.726294ef38e1ap+1, 0x1.a3fd977236bdep-1,
-       -0x1.710989ec028ddp+1, 0x1.69242c59534b2p+2, 0x1.c53966960c5cap+1, -0x1.0008771a6f008p+1, 0x1.1723ad89f7508p+2,
-       0x1.ecf6bf462f71ep+1, -0x1.c39347813e0f5p+0, 0x1.49752e42b3fdp+2, 0x1.9eddfd4942e2fp+0, -0x1.56807bcc51358p+1,
-       0x1.5c69cb454285cp+1, 0x1.ced1d0804e563p+1, 0x1.242e77c344115p+0});
-}
-
-TEST(Engine, AJumpOfAPressurePathWhoseRelaxationsStallFindsAStableFamily) {
-  EngineOptions o = test::path_options(PathKind::pressure, 1e-7, 0.775, {}, SampleDetail::moduli);
-  o.family_curvature = false;
-  const PathResult r = follow_path(stalled_line_state(), o);
-  ASSERT_TRUE(r.completed) << r.message;
-  test::check_records(r, PathKind::pressure, "stalled_line");
-  const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) {
-    return !e.point && std::abs(e.gamma - 0.765128) < 1e-5;
-  });
-  ASSERT_NE(jump, r.events.end()) << "the test is about the jump change at gamma = 0.765128";
-  // The family after it is stable where it starts. (Only the balance checks of check_events: at
-  // P = 1e-7 the relative round-off of U is ~1e-9, above their 1e-10 for the dU of point changes.)
-  ASSERT_GE(jump->family_after, 0);
-  const FamilyRecord& after = r.families[jump->family_after];
-  ASSERT_FALSE(after.samples.empty());
-  EXPECT_GT(after.samples.front().min_eigenvalue, 0.0);
-  EXPECT_NEAR(after.samples.front().P, 1e-7, 2e-15);  // the corrector's pressure floor
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "stalled_line", st, test::check_balance);
-}
-
 // N = 6 disk map (seed 1), column gamma = 0.1925: the jamming-line state. Compressed at fixed gamma,
 // a rattler is caged near phi = 0.858764 and joins the network with three contacts. With short
 // steps the bisection used to stop first where the rattler presses on its cage but is still a
