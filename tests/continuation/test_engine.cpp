@@ -266,13 +266,21 @@ Packing two_instabilities_state() {
 // classification checks of check_events (the Events cases are pressure and phi paths). Not the
 // location check: a window past the pitchfork its corrector lands on the mirror branch, which
 // touches the old family there, and finds it stable.
+/// A compression at fixed gamma of `start` to phi_end (moduli at the samples); if it completes,
+/// under check_records and the balance and classification checks of check_events.
+PathResult checked_compression(const Packing& start, double phi_end, const std::string& label, test::EventStats& st) {
+  const PathResult r = follow_path(start, test::path_options(PathKind::gamma, 0.0, phi_end, {}, SampleDetail::moduli));
+  if (r.completed) {
+    test::check_records(r, PathKind::gamma, label);
+    test::check_events(r, PathKind::gamma, 0.0, label, st, test::check_balance | test::check_classification);
+  }
+  return r;
+}
+
 TEST(Engine, JumpChangesOfACompressionAtFixedGammaPassTheEventChecks) {
-  EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.907, {}, SampleDetail::moduli);
-  const PathResult r = follow_path(two_instabilities_state(), o);
-  ASSERT_TRUE(r.completed) << r.message;
-  test::check_records(r, PathKind::gamma, "gamma_0.6525");
   test::EventStats st;
-  test::check_events(r, PathKind::gamma, 0.0, "gamma_0.6525", st, test::check_balance | test::check_classification);
+  const PathResult r = checked_compression(two_instabilities_state(), 0.907, "gamma_0.6525", st);
+  ASSERT_TRUE(r.completed) << r.message;
   ASSERT_EQ(st.instability, 2) << "the test is about the two instabilities";
   // The pitchfork: no energy released (the relaxation started 1e-6 past it, where the path's work
   // is P A / phi x 1e-6 = 2.8e-7), no contact changed.
@@ -301,12 +309,9 @@ Packing flat_valley_state() {
 }
 
 TEST(Engine, AJumpIntoANearlyFlatValleyFindsAStableFamily) {
-  EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.886, {}, SampleDetail::moduli);
-  const PathResult r = follow_path(flat_valley_state(), o);
-  ASSERT_TRUE(r.completed) << r.message;
-  test::check_records(r, PathKind::gamma, "flat_valley");
   test::EventStats st;
-  test::check_events(r, PathKind::gamma, 0.0, "flat_valley", st, test::check_balance | test::check_classification);
+  const PathResult r = checked_compression(flat_valley_state(), 0.886, "flat_valley", st);
+  ASSERT_TRUE(r.completed) << r.message;
   ASSERT_GE(st.jump, 1) << "the test is about the jump change at phi = 0.8857518";
   EXPECT_FALSE(r.events.front().point);
   EXPECT_NEAR(r.events.front().phi, 0.8857518, 1e-6);
