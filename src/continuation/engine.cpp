@@ -178,8 +178,6 @@ class Engine {
   /// linear-response G diverges (lambda_min -> 0), so the end sample is left out of the fits.
   void end_family(const Point& pt, int end_event, bool fold = false);
   double linear_G(const Packing& p, const FrozenNetwork& fam);
-  /// Complete an event record with the state after it (in the current family) and the changes
-  /// from the state before (U0, S0, G0, old_network), and append it.
   /// The record of an event of `kind` at pt (the state before the change), in the current family.
   EventRecord event_at(const Point& pt, EventKind kind) const {
     EventRecord rec;
@@ -192,6 +190,8 @@ class Engine {
     rec.family_before = m_res.families.back().id;
     return rec;
   }
+  /// Complete an event record with the state after it (in the current family) and the changes
+  /// from the state before (U0, S0, G0, old_network), and append it.
   void push_event(EventRecord rec, const Point& after, double U0, double S0, double G0,
                   const Network& old_network);
   // --- events

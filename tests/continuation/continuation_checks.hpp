@@ -914,13 +914,23 @@ inline void check_dilatancy(const PathResult& r, double P_t, const std::vector<d
               label.c_str(), n, max_lr, n_short, max_dev_short, max_c_short, used, split, max_fd, max_ex);
 }
 
-/// The jammed start packing of one seed of a case, or nullptr: a failed compression is a test
-/// failure, or a skipped seed (with a line) if skip_unjammed (the slow N = 16 seeds, where the
-/// compression protocol's FIRE stalls for some seeds; not under test there).
-inline const Packing* start_packing(const PathCase& pc, bool skip_unjammed) {
+/// What a seed whose start packing cannot be made (the compression protocol's FIRE stalls) does
+/// to a case.
+enum class NoStart {
+  fails,          ///< a test failure (the fast cases)
+  is_skipped,     ///< skipped with a line: not under test (the slow decomposition and dilatancy cases)
+  is_incomplete,  ///< counted as a path not completed (the slow pressure-balance cases)
+};
+
+/// The jammed start packing of one seed of a case, or nullptr (see NoStart).
+inline const Packing* start_packing(const PathCase& pc, NoStart no_start, SeedTally& tally) {
   const CompressionResult& j = jammed(pc.N, pc.R, pc.P, pc.seed);
   if (j.converged) return &j.packing;
-  if (!skip_unjammed) ADD_FAILURE() << seed_label(pc) << ": " << j.message;
+  if (no_start == NoStart::is_incomplete) {
+    tally.no_start(j, seed_label(pc));
+    return nullptr;
+  }
+  if (no_start == NoStart::fails) ADD_FAILURE() << seed_label(pc) << ": " << j.message;
   std::printf("[ measured ] %s: compression failed (%s), seed skipped\n", seed_label(pc).c_str(), j.message.c_str());
   return nullptr;
 }
@@ -930,11 +940,11 @@ inline const Packing* start_packing(const PathCase& pc, bool skip_unjammed) {
 /// the tally of completed paths must hold most seeds.
 template <class Check>
 void for_each_seed_path(int N, double R, double P, const std::vector<std::uint64_t>& seeds, const EngineOptions& o,
-                        bool skip_unjammed, Check&& check) {
+                        NoStart no_start, Check&& check) {
   SeedTally tally;
   for (std::uint64_t seed : seeds) {
     const PathCase pc{N, R, P, seed};
-    const Packing* start = start_packing(pc, skip_unjammed);
+    const Packing* start = start_packing(pc, no_start, tally);
     if (start == nullptr) continue;
     const PathResult r = follow_path(*start, o);
     tally.add(r, seed_label(pc));
@@ -947,11 +957,11 @@ void for_each_seed_path(int N, double R, double P, const std::vector<std::uint64
 /// P_t = P) of every seed, keeping the sample states, checked by check_records and
 /// check_pressure_balance.
 inline BalanceStats pressure_balance_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
-                                          double tau_end, const std::vector<double>& sample_at, bool skip_unjammed) {
+                                          double tau_end, const std::vector<double>& sample_at, NoStart no_start) {
   EngineOptions o = path_options(PathKind::pressure, P, tau_end, sample_at, SampleDetail::basic);
   o.keep_sample_states = true;
   BalanceStats st;
-  for_each_seed_path(N, R, P, seeds, o, skip_unjammed, [&](const PathResult& r, const std::string& label) {
+  for_each_seed_path(N, R, P, seeds, o, no_start, [&](const PathResult& r, const std::string& label) {
     check_records(r, PathKind::pressure, label);
     check_pressure_balance(r, P, label, st);
   });
@@ -961,11 +971,11 @@ inline BalanceStats pressure_balance_case(int N, double R, double P, const std::
 /// The decomposition case of the fast and slow tests: a fixed-P path (gamma 0 -> 0.02, P_t = P) of
 /// every seed with SampleDetail::decomposition, checked by check_decomposition.
 inline DecompositionStats decomposition_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
-                                             bool skip_unjammed) {
+                                             NoStart no_start) {
   DecompositionStats st;
   for_each_seed_path(N, R, P, seeds,
                      path_options(PathKind::pressure, P, 0.02, {0.005, 0.01, 0.015}, SampleDetail::decomposition),
-                     skip_unjammed, [&](const PathResult& r, const std::string& label) { check_decomposition(r, label, st); });
+                     no_start, [&](const PathResult& r, const std::string& label) { check_decomposition(r, label, st); });
   std::printf("[ measured ] decomposition %s: %d samples (+%d at folds), max |G1+G2+G3-G| / scale %.2e, "
               "/ |G| %.2e, min G3 / scale %.1e\n",
               case_label(N, R, P).c_str(), st.samples, st.at_folds, st.max_rel, st.max_rel_G, st.min_G3_over_scale);
@@ -976,13 +986,13 @@ inline DecompositionStats decomposition_case(int N, double R, double P, const st
 /// every seed, sampled on stencils of step 1e-4 around gamma = 0.004 ... 0.016 and checked by
 /// check_dilatancy.
 inline DilatancyStats dilatancy_case(int N, double R, double P, const std::vector<std::uint64_t>& seeds,
-                                     bool low_pressure, bool skip_unjammed) {
+                                     bool low_pressure, NoStart no_start) {
   const std::vector<double> centres = {0.004, 0.008, 0.012, 0.016};
   const double h = 1e-4;
   DilatancyStats st;
   for_each_seed_path(N, R, P, seeds,
                      path_options(PathKind::pressure, P, 0.02, dilatancy_stencil_points(centres, h), SampleDetail::moduli),
-                     skip_unjammed, [&](const PathResult& r, const std::string& label) {
+                     no_start, [&](const PathResult& r, const std::string& label) {
                        check_dilatancy(r, P, centres, h, low_pressure, label, st);
                      });
   std::printf("[ measured ] dilatancy %s: %d samples max rel %.1e (+%d in short families: max deviation %.1e, "

@@ -22,7 +22,7 @@ class PressurePath : public ::testing::TestWithParam<Case> {};
 
 TEST_P(PressurePath, StatesAreForceBalancedAtTheTargetPressure) {
   const Case& c = GetParam();
-  const test::BalanceStats st = test::pressure_balance_case(c.N, c.R, c.P, c.seeds, 0.02, {0.005, 0.01, 0.015}, false);
+  const test::BalanceStats st = test::pressure_balance_case(c.N, c.R, c.P, c.seeds, 0.02, {0.005, 0.01, 0.015}, test::NoStart::fails);
   EXPECT_GT(st.states, 0);
 }
 

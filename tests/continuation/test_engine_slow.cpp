@@ -30,7 +30,7 @@ class PressurePathSlow : public ::testing::TestWithParam<Case> {};
 TEST_P(PressurePathSlow, StatesAreForceBalancedAtTheTargetPressureN16) {
   const Case c = GetParam();
   const test::BalanceStats st =
-      test::pressure_balance_case(c.N, c.R, c.P, kSeeds, 0.05, {0.01, 0.02, 0.03, 0.04}, true);
+      test::pressure_balance_case(c.N, c.R, c.P, kSeeds, 0.05, {0.01, 0.02, 0.03, 0.04}, test::NoStart::is_incomplete);
   EXPECT_GT(st.states, 0);
 }
 

@@ -18,7 +18,7 @@ class Decomposition : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Decomposition, TermsSumToTheLinearResponseG) {
   const Case& c = GetParam();
-  const test::DecompositionStats st = test::decomposition_case(c.N, c.R, c.P, c.seeds, false);
+  const test::DecompositionStats st = test::decomposition_case(c.N, c.R, c.P, c.seeds, test::NoStart::fails);
   EXPECT_GT(st.samples, 0);
 }
 
@@ -46,7 +46,7 @@ class Dilatancy : public ::testing::TestWithParam<Case> {};
 TEST_P(Dilatancy, StressRatioEqualsDilatancy) {
   const Case& c = GetParam();
   const bool low = c.P <= 1e-7;
-  const test::DilatancyStats st = test::dilatancy_case(c.N, c.R, c.P, c.seeds, low, false);
+  const test::DilatancyStats st = test::dilatancy_case(c.N, c.R, c.P, c.seeds, low, test::NoStart::fails);
   // Most stencils must fall inside one family, or the path differences test nothing; at low
   // pressure some samples must be in long families.
   EXPECT_GT(st.stencils, st.stencils_split);

@@ -16,7 +16,7 @@ class DecompositionSlow : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DecompositionSlow, TermsSumToTheLinearResponseGN16) {
   const Case& c = GetParam();
-  const test::DecompositionStats st = test::decomposition_case(c.N, c.R, c.P, c.seeds, true);
+  const test::DecompositionStats st = test::decomposition_case(c.N, c.R, c.P, c.seeds, test::NoStart::is_skipped);
   EXPECT_GT(st.samples, 0);
 }
 
@@ -33,7 +33,7 @@ class DilatancySlow : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DilatancySlow, StressRatioEqualsDilatancyN16) {
   const Case& c = GetParam();
-  const test::DilatancyStats st = test::dilatancy_case(c.N, c.R, c.P, c.seeds, true, true);
+  const test::DilatancyStats st = test::dilatancy_case(c.N, c.R, c.P, c.seeds, true, test::NoStart::is_skipped);
   EXPECT_GT(st.stencils, st.stencils_split);
   EXPECT_GE(st.samples, 10);
 }
