@@ -694,7 +694,10 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
       const double dU = std::abs(ev.dU) / e.U, dS = std::abs(ev.dSigma) / Ga, dG = std::abs(ev.dG) / Ga;
       local.max_dU_point = std::max(local.max_dU_point, dU);
       local.max_dSigma_point = std::max(local.max_dSigma_point, dS);
-      EXPECT_LT(dU, 1e-10) << where << ": dU " << ev.dU << " U " << e.U;
+      // On pressure paths the state after is solved afresh at P_t: one ulp of its box size moves U
+      // by ~2 P A 1e-16, relative 1e-9 at P_t = 1e-7 (U ~ 2 P^2 A there).
+      const double dU_floor = kind == PathKind::pressure ? 1e-15 * ev.P * ev.before.box.area() / e.U : 0.0;
+      EXPECT_LT(dU, 1e-10 + dU_floor) << where << ": dU " << ev.dU << " U " << e.U;
       EXPECT_LT(dS, 1e-10) << where << ": dSigma " << ev.dSigma << " G_affine " << Ga;
       if (dG > 1e-9 || ev.kind != EventKind::type_change) {
         local.min_dG_point = std::min(local.min_dG_point, dG);
