@@ -209,7 +209,19 @@ class Engine {
   Point locate_fold(const Point& cur, double tau_fail);
   bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
   bool relax_rattlers(Point& pt);
+  /// Relax from `past` (just past a jump change) onto a stable family, which becomes the current
+  /// one; false if none is found (message set) or the packing unjammed (m_res.unjammed).
   bool relax_after_jump(Packing& past);
+  /// How one relaxation after a jump ended: on a stable family, unjammed, on a saddle of its
+  /// family (the corrector converged, lambda_min <= 0; past is the corrected state and the
+  /// family current), or with no usable state.
+  enum class Settled { stable, unjammed, saddle, failed };
+  /// One relaxation of relax_after_jump: method 0 the path's own (FIRE on the enthalpy for
+  /// pressure paths, at the fixed box otherwise), method 1 the fallback.
+  Settled settle_after_jump(Packing& past, int method);
+  /// Step p off a saddle of the current family along its unstable mode; false if there is none
+  /// (or no step lowers the true energy or enthalpy).
+  bool step_off_saddle(Packing& p) const;
   bool cage_rattler(Point& cur, const Point& caged);
   double dir() const { return m_dir; }
   double step_limit(const Point& pt) const;
@@ -800,85 +812,173 @@ bool Engine::relax_after_jump(Packing& past) {
   // curvature ~1e-11 and a residual force of 2e-12 .. 6e-12 along it) and stop short of the
   // corrector's 1e-12: 60 columns of the twenty 41 x 101 R = 2 maps of seeds 1-20 ended there.
   // Only those relaxations change; the slides stay off otherwise (see EngineOptions::relax).
-  // Pressure paths have no such last try: given one (fixed box and compression with the slides),
-  // 4 of the 9 jamming lines of those maps that stop early went on, but the slow N = 16, R = 2,
+  // Pressure paths have no slides here: given them (fixed box and compression with the slides),
+  // 4 of the 9 jamming lines of those maps that stopped early went on, but the slow N = 16, R = 2,
   // P = 1e-5 path of seed 3 went on past its failed jump to an instability that the event checks
   // cannot re-solve 1e-8 before it (lambda_min 6e-6 at the event), as with the slides always on.
   // Not understood yet.
+  // Where both methods end on a saddle of their family (the first is kept), the state is stepped
+  // off it (step_off_saddle) and relaxed again by the method that found it. Only paths that
+  // stopped there before change.
   const Packing start = past;
+  struct Saddle {
+    Packing state;
+    FrozenNetwork family;
+    int method;
+  };
+  std::optional<Saddle> saddle;
   for (int method = 0; method < 2; ++method) {
     past = start;
-    RelaxResult rr;
-    if (m_opt.kind == PathKind::pressure && method == 0) {
-      rr = relax_at_pressure(past, m_opt.P_target, m_opt.relax);
-    } else {
-      RelaxOptions ro = m_opt.relax;
-      if (m_opt.kind != PathKind::pressure && method == 1) ro.soft_mode_slides = true;
-      rr = relax(past, ro);
-      if (rr.converged && m_opt.kind == PathKind::pressure) {
-        const CompressionResult cr = compress_to_pressure(past, m_opt.P_target, m_opt.compression());
-        rr.converged = cr.converged;
-        rr.jammed = cr.converged;
-        rr.message = cr.message;
-        past = cr.packing;
+    const Settled s = settle_after_jump(past, method);
+    if (s == Settled::stable) return true;
+    if (s == Settled::unjammed) return false;
+    if (s == Settled::saddle && !saddle) saddle = Saddle{past, *m_fam, method};
+  }
+  if (!saddle) return false;
+  past = saddle->state;
+  set_family(saddle->family);
+  return step_off_saddle(past) && settle_after_jump(past, saddle->method) == Settled::stable;
+}
+
+Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
+  RelaxResult rr;
+  if (m_opt.kind == PathKind::pressure && method == 0) {
+    rr = relax_at_pressure(past, m_opt.P_target, m_opt.relax);
+  } else {
+    RelaxOptions ro = m_opt.relax;
+    if (m_opt.kind != PathKind::pressure && method == 1) ro.soft_mode_slides = true;
+    rr = relax(past, ro);
+    if (rr.converged && m_opt.kind == PathKind::pressure) {
+      const CompressionResult cr = compress_to_pressure(past, m_opt.P_target, m_opt.compression());
+      rr.converged = cr.converged;
+      rr.jammed = cr.converged;
+      rr.message = cr.message;
+      past = cr.packing;
+    }
+  }
+  m_res.message = rr.message;
+  // FIRE at fixed pressure may not reach its tolerance when the new state has collective zero
+  // modes (a mechanism it keeps sliding along); the Newton corrector below is the judge.
+  const bool usable = rr.converged || (method == 0 && std::isfinite(rr.max_force) && rr.max_force < 1e-9);
+  if (!usable) return Settled::failed;
+  if (!rr.jammed) {
+    m_res.message = "the packing unjammed in a jump change";
+    m_res.unjammed = true;
+    return Settled::unjammed;
+  }
+  if (has_crossed_segments(past)) {
+    m_res.message = "relaxation after a jump change produced crossed segments";
+    return Settled::failed;
+  }
+  set_family(family_of(past));
+  Packing corrected = past;
+  CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
+  // Another family for the corrected state: kept if its corrector converges from there and
+  // `accept` agrees with the state it ends on, else the current family stays.
+  auto try_family = [&](FrozenNetwork fam, auto&& accept) {
+    Packing again = corrected;
+    const FrozenNetwork previous = *m_fam;
+    set_family(fam);
+    const CorrectorResult c2 = m_fam->correct(again, m_opt.kind, m_opt.P_target);
+    if (c2.converged && accept(again)) {
+      corrected = again;
+      c = c2;
+      return;
+    }
+    set_family(previous);
+  };
+  // A rattler that FIRE left touching its cage (overlaps at the force tolerance) is pressed to
+  // zero overlap by the corrector: those contacts carry no force; the family is re-derived
+  // without them (the particle is a rattler of it).
+  if (c.converged) {
+    FrozenNetwork without = family_of(corrected);
+    if (without.network().terms.size() != m_fam->network().terms.size()) {
+      try_family(std::move(without), [](const Packing&) { return true; });
+    }
+  }
+  const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
+  if (c.converged && stab > 0) {
+    // FIRE can leave a pair touching within round-off, which of_state() drops as force-free;
+    // if the path closes it, its test function starts past the boundary (value < -eps) and
+    // the crossing is never seen (N = 16, R = 2, P = 1e-3, seed 3: an overlap of 2e-14 grew
+    // to 6e-3 on one family). Then the family is re-derived keeping every touching term.
+    if (!starts_valid(make_point(corrected))) {
+      try_family(FrozenNetwork::of_state(corrected, 0.0, m_opt.linear_algebra), [&](const Packing& q) {
+        return m_fam->stability(q, m_opt.kind, m_fam->evaluate(q)) > 0 && starts_valid(make_point(q));
+      });
+    }
+    past = corrected;
+    m_res.message.clear();
+    return Settled::stable;
+  }
+  m_res.message = "no stable family after a jump change";
+  if (!c.converged) return Settled::failed;
+  past = corrected;
+  return Settled::saddle;
+}
+
+bool Engine::step_off_saddle(Packing& p) const {
+  // Along the unstable mode a pair outside the family can block the way within a fraction of its
+  // gap: the N = 6 disk jamming lines of seeds 8, 11 and 15 (P_0 = 1e-7) meet one symmetric state
+  // at gamma = 0.8593 whose mode closes a gap of 4.4e-7 on either side. What the mode gains there
+  // (~1e-19 in enthalpy) is below what FIRE's tolerance or an energy comparison resolves. So the
+  // step goes towards the nearest blocking pair (the + side unless the - side's is nearer by more
+  // than 1e-6 relative) to 1.5 times its closing distance, and the relaxation ends on the family
+  // that holds it. With no pair closing within kReach on either side: the smallest step of 1e-4,
+  // 1e-3, 1e-2 sigma_s that lowers the true energy (enthalpy on pressure paths), the lower side if
+  // both do.
+  const Tangent mode = m_fam->unstable_mode(p, m_opt.kind, m_fam->evaluate(p));
+  if (mode.v.size() == 0) return false;
+  constexpr double kReach = 1e-2, kProbe = 1e-8;
+  auto gaps = [&](const Packing& s) {
+    std::map<TermKey, double> out;
+    for (const Term& t : candidate_terms(s, find_pair_images(s, kReach, PairSearch::automatic), false, kReach)) {
+      out[t.key] = t.g.r - t.sigma;
+    }
+    return out;
+  };
+  const std::map<TermKey, double> gap0 = gaps(p);
+  std::array<double, 2> closing{kInf, kInf};  // + and - sides
+  for (int side = 0; side < 2; ++side) {
+    Packing s = p;
+    FrozenNetwork::predict(s, m_opt.kind, mode, (side == 0 ? 1.0 : -1.0) * kProbe);
+    for (const auto& [key, g1] : gaps(s)) {
+      const auto it = gap0.find(key);
+      if (it == gap0.end() || !(it->second > 0)) continue;  // in contact (the family's) or new
+      const double rate = (g1 - it->second) / kProbe;
+      if (rate < 0) closing[side] = std::min(closing[side], it->second / -rate);
+    }
+  }
+  const int side = closing[1] < closing[0] * (1.0 - 1e-6) ? 1 : 0;
+  if (closing[side] < kReach) {
+    Packing s = p;
+    FrozenNetwork::predict(s, m_opt.kind, mode, (side == 0 ? 1.5 : -1.5) * closing[side]);
+    if (has_crossed_segments(s)) return false;
+    p = std::move(s);
+    return true;
+  }
+  auto objective = [&](const Packing& s) {
+    const double U = energy(active_terms(s, find_pair_images(s, 0.0, PairSearch::automatic), false));
+    return m_opt.kind == PathKind::pressure ? U + m_opt.P_target * s.box.area() : U;
+  };
+  const double E0 = objective(p);
+  for (double a : {1e-4, 1e-3, 1e-2}) {
+    std::optional<Packing> best;
+    double best_E = E0;
+    for (double sign : {1.0, -1.0}) {
+      Packing s = p;
+      FrozenNetwork::predict(s, m_opt.kind, mode, sign * a);
+      if (has_crossed_segments(s)) continue;
+      const double E = objective(s);
+      if (E < best_E) {
+        best_E = E;
+        best = std::move(s);
       }
     }
-    m_res.message = rr.message;
-    // FIRE at fixed pressure may not reach its tolerance when the new state has collective zero
-    // modes (a mechanism it keeps sliding along); the Newton corrector below is the judge.
-    const bool usable = rr.converged || (method == 0 && std::isfinite(rr.max_force) && rr.max_force < 1e-9);
-    if (!usable) continue;
-    if (!rr.jammed) {
-      m_res.message = "the packing unjammed in a jump change";
-      m_res.unjammed = true;
-      return false;
-    }
-    if (has_crossed_segments(past)) {
-      m_res.message = "relaxation after a jump change produced crossed segments";
-      continue;
-    }
-    set_family(family_of(past));
-    Packing corrected = past;
-    CorrectorResult c = m_fam->correct(corrected, m_opt.kind, m_opt.P_target);
-    // Another family for the corrected state: kept if its corrector converges from there and
-    // `accept` agrees with the state it ends on, else the current family stays.
-    auto try_family = [&](FrozenNetwork fam, auto&& accept) {
-      Packing again = corrected;
-      const FrozenNetwork previous = *m_fam;
-      set_family(fam);
-      const CorrectorResult c2 = m_fam->correct(again, m_opt.kind, m_opt.P_target);
-      if (c2.converged && accept(again)) {
-        corrected = again;
-        c = c2;
-        return;
-      }
-      set_family(previous);
-    };
-    // A rattler that FIRE left touching its cage (overlaps at the force tolerance) is pressed to
-    // zero overlap by the corrector: those contacts carry no force; the family is re-derived
-    // without them (the particle is a rattler of it).
-    if (c.converged) {
-      FrozenNetwork without = family_of(corrected);
-      if (without.network().terms.size() != m_fam->network().terms.size()) {
-        try_family(std::move(without), [](const Packing&) { return true; });
-      }
-    }
-    const double stab = c.converged ? m_fam->stability(corrected, m_opt.kind, m_fam->evaluate(corrected)) : kNaN;
-    if (c.converged && stab > 0) {
-      // FIRE can leave a pair touching within round-off, which of_state() drops as force-free;
-      // if the path closes it, its test function starts past the boundary (value < -eps) and
-      // the crossing is never seen (N = 16, R = 2, P = 1e-3, seed 3: an overlap of 2e-14 grew
-      // to 6e-3 on one family). Then the family is re-derived keeping every touching term.
-      if (!starts_valid(make_point(corrected))) {
-        try_family(FrozenNetwork::of_state(corrected, 0.0, m_opt.linear_algebra), [&](const Packing& q) {
-          return m_fam->stability(q, m_opt.kind, m_fam->evaluate(q)) > 0 && starts_valid(make_point(q));
-        });
-      }
-      past = corrected;
-      m_res.message.clear();
+    if (best) {
+      p = std::move(*best);
       return true;
     }
-    m_res.message = "no stable family after a jump change";
   }
   return false;
 }

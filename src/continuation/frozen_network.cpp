@@ -347,6 +347,27 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
   return t;
 }
 
+Tangent FrozenNetwork::unstable_mode(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
+  Tangent t;
+  const int n = static_cast<int>(m_dofs.size());
+  const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
+  if (m_sparse || n == 0) return t;
+  const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (K + K.transpose()));
+  const std::vector<int> order = by_magnitude(es.eigenvalues());
+  int lowest = -1;
+  for (int k = std::min(n_zero, static_cast<int>(order.size())); k < static_cast<int>(order.size()); ++k) {
+    if (lowest < 0 || es.eigenvalues()[order[k]] < es.eigenvalues()[lowest]) lowest = order[k];
+  }
+  if (lowest < 0 || !(es.eigenvalues()[lowest] < 0)) return t;
+  const Eigen::VectorXd x = es.eigenvectors().col(lowest);
+  t.v = Eigen::VectorXd::Zero(p.n_dof());
+  for (int a = 0; a < n; ++a) t.v[m_dofs[a]] = x[a];
+  if (kind == PathKind::pressure) t.dlnlambda = x[n];
+  t.min_eigenvalue = es.eigenvalues()[lowest];
+  return t;
+}
+
 void FrozenNetwork::predict(Packing& p, PathKind, const Tangent& t, double dtau) {
   p.q += dtau * t.v;
   if (t.dgamma != 0) apply_shear(p, dtau * t.dgamma);

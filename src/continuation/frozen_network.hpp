@@ -83,6 +83,12 @@ class FrozenNetwork {
   /// `with_min_eigenvalue`, Tangent::min_eigenvalue is NaN where it would cost a decomposition of
   /// its own (most of the tangent's cost at small N).
   Tangent tangent(const Packing& p, PathKind kind, const FrozenEvaluation& e, bool with_min_eigenvalue = true) const;
+  /// The mode of the smallest non-trivial eigenvalue of the stability matrix (that of
+  /// stability()), where it is negative: a unit vector in (free q, ln lambda for pressure paths),
+  /// returned as a Tangent with dgamma = 0 so that predict() steps along it; min_eigenvalue is
+  /// its eigenvalue. Empty v where no eigenvalue is negative, and on the sparse path (not
+  /// available there).
+  Tangent unstable_mode(const Packing& p, PathKind kind, const FrozenEvaluation& e) const;
   /// Move p by dtau along the tangent (affine map plus non-affine displacement).
   static void predict(Packing& p, PathKind kind, const Tangent& t, double dtau);
   /// Smallest non-trivial eigenvalue of H (gamma, phi paths) or of the enthalpy Hessian

@@ -348,5 +348,33 @@ TEST(Engine, ARattlerThatStaysARattlerOnItsCageMakesNoEvent) {
   }
 }
 
+// N = 6 disk map of seed 8 (41 x 101 grid), jamming line at P_0 = 1e-7: the state at gamma = 0.85.
+// At gamma = 0.85926515 a contact closes; 1e-6 later the family is unstable along a mode that
+// closes a gap of 4.4e-7 (pair 2-4 on one side, its mirror 0-3 on the other). Both relaxations
+// after that jump ended on the unstable family's symmetric saddle (lambda_min = -6.3e-7), where
+// the mode's gain in enthalpy (~1e-19) is below FIRE's tolerance, and the line stopped there (so
+// did those of seeds 11 and 15). Stepped off the saddle towards a blocking pair, the relaxation
+// ends on the family that holds it.
+Packing symmetric_saddle_state() {
+  return test::stored_packing(
+      1.0, 0x1.7db9be25b49d3p+1, 0x1.b333333333334p-1,
+      {0x1.10ceb9b288fa3p+1, 0x1.64f7a9e9ea7afp-3, 0x1.04266440db48dp+2, 0x1.fa4e16c956c92p+1,
+       0x1.f5713210d773fp+1, 0x1.c6fa179b4591p+0, 0x1.eb083bceac03ep-1, -0x1.50c58343d6bfp-4,
+       0x1.0dc41ea7cc2cdp+1, 0x1.0452b2824d2bep+1, 0x1.831ff5e23bf67p+1, 0x1.f3990cd613faep-1});
+}
+
+TEST(Engine, AJumpOntoASymmetricSaddleStepsOffItOntoAStableFamily) {
+  const PathResult r = follow_path(symmetric_saddle_state(),
+                                   test::path_options(PathKind::pressure, 1e-7, 0.87, {}, SampleDetail::moduli));
+  ASSERT_TRUE(r.completed) << r.message;
+  test::check_records(r, PathKind::pressure, "symmetric_saddle");
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, "symmetric_saddle", st);
+  const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+  ASSERT_NE(jump, r.events.end()) << "the test is about the jump change at gamma = 0.8592662";
+  EXPECT_NEAR(jump->tau, 0.8592662, 1e-6);
+  EXPECT_GT(r.families[jump->family_after].samples.front().min_eigenvalue, 0.0);
+}
+
 }  // namespace
 }  // namespace phigamma
