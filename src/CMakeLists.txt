@@ -27,6 +27,7 @@ add_library(phigamma_core
   minimize/packing_objective.cpp
   minimize/relax.cpp
   minimize/relax_at_pressure.cpp
+  minimize/saddle_step.cpp
   minimize/slides.cpp
   mechanics/rattlers.cpp
   mechanics/state_summary.cpp

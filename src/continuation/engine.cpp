@@ -17,6 +17,7 @@
 #include "minimize/fire.hpp"
 #include "minimize/packing_objective.hpp"
 #include "minimize/relax_at_pressure.hpp"
+#include "minimize/saddle_step.hpp"
 #include "model/crossings.hpp"
 #include "model/energy.hpp"
 #include "model/stress.hpp"
@@ -219,8 +220,8 @@ class Engine {
   /// One relaxation of relax_after_jump: method 0 the path's own (FIRE on the enthalpy for
   /// pressure paths, at the fixed box otherwise), method 1 the fallback.
   Settled settle_after_jump(Packing& past, int method);
-  /// Step p off a saddle of the current family along its unstable mode; false if there is none
-  /// (or no step lowers the true energy or enthalpy).
+  /// Step p off a saddle of the current family along its unstable mode (lowering_step on the true
+  /// energy, enthalpy on pressure paths, else blocking_pair_step); false if there is no such step.
   bool step_off_saddle(Packing& p) const;
   bool cage_rattler(Point& cur, const Point& caged);
   double dir() const { return m_dir; }
@@ -918,69 +919,26 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
 }
 
 bool Engine::step_off_saddle(Packing& p) const {
-  // Along the unstable mode a pair outside the family can block the way within a fraction of its
-  // gap: the N = 6 disk jamming lines of seeds 8, 11 and 15 (P_0 = 1e-7) meet one symmetric state
-  // at gamma = 0.8593 whose mode closes a gap of 4.4e-7 on either side. What the mode gains there
-  // (~1e-19 in enthalpy) is below what FIRE's tolerance or an energy comparison resolves. So the
-  // step goes towards the nearest blocking pair (the + side unless the - side's is nearer by more
-  // than 1e-6 relative) to 1.5 times its closing distance, and the relaxation ends on the family
-  // that holds it. With no pair closing within kReach on either side: the smallest step of 1e-4,
-  // 1e-3, 1e-2 sigma_s that lowers the true energy (enthalpy on pressure paths), the lower side if
-  // both do.
   const Tangent mode = m_fam->unstable_mode(p, m_opt.kind, m_fam->evaluate(p));
   if (mode.v.size() == 0) return false;
-  constexpr double kReach = 1e-2, kProbe = 1e-8;
-  auto gaps = [&](const Packing& s) {
-    std::map<TermKey, double> out;
-    for (const Term& t : candidate_terms(s, find_pair_images(s, kReach, PairSearch::automatic), false, kReach)) {
-      out[t.key] = t.g.r - t.sigma;
-    }
-    return out;
+  auto moved = [&](double a) {
+    Packing s = p;
+    FrozenNetwork::predict(s, m_opt.kind, mode, a);
+    return s;
   };
-  const std::map<TermKey, double> gap0 = gaps(p);
-  std::array<double, 2> closing{kInf, kInf};  // + and - sides
-  for (int side = 0; side < 2; ++side) {
-    Packing s = p;
-    FrozenNetwork::predict(s, m_opt.kind, mode, (side == 0 ? 1.0 : -1.0) * kProbe);
-    for (const auto& [key, g1] : gaps(s)) {
-      const auto it = gap0.find(key);
-      if (it == gap0.end() || !(it->second > 0)) continue;  // in contact (the family's) or new
-      const double rate = (g1 - it->second) / kProbe;
-      if (rate < 0) closing[side] = std::min(closing[side], it->second / -rate);
-    }
-  }
-  const int side = closing[1] < closing[0] * (1.0 - 1e-6) ? 1 : 0;
-  if (closing[side] < kReach) {
-    Packing s = p;
-    FrozenNetwork::predict(s, m_opt.kind, mode, (side == 0 ? 1.5 : -1.5) * closing[side]);
-    if (has_crossed_segments(s)) return false;
-    p = std::move(s);
-    return true;
-  }
-  auto objective = [&](const Packing& s) {
+  auto objective = [&](double a) {
+    const Packing s = moved(a);
+    if (has_crossed_segments(s)) return kInf;
     const double U = energy(active_terms(s, find_pair_images(s, 0.0, PairSearch::automatic), false));
     return m_opt.kind == PathKind::pressure ? U + m_opt.P_target * s.box.area() : U;
   };
-  const double E0 = objective(p);
-  for (double a : {1e-4, 1e-3, 1e-2}) {
-    std::optional<Packing> best;
-    double best_E = E0;
-    for (double sign : {1.0, -1.0}) {
-      Packing s = p;
-      FrozenNetwork::predict(s, m_opt.kind, mode, sign * a);
-      if (has_crossed_segments(s)) continue;
-      const double E = objective(s);
-      if (E < best_E) {
-        best_E = E;
-        best = std::move(s);
-      }
-    }
-    if (best) {
-      p = std::move(*best);
-      return true;
-    }
-  }
-  return false;
+  double a = lowering_step(objective);
+  if (std::isnan(a)) a = blocking_pair_step(moved);
+  if (std::isnan(a)) return false;
+  Packing s = moved(a);
+  if (has_crossed_segments(s)) return false;
+  p = std::move(s);
+  return true;
 }
 
 bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next) {

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "minimize/packing_objective.hpp"
+#include "minimize/saddle_step.hpp"
 #include "minimize/slides.hpp"
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
@@ -27,8 +28,8 @@ double mean_contact_force(const Packing& p, NeighbourList& nl) {
 }  // namespace
 
 /// Near a saddle of a barely stable packing the negative curvature is ~P, so FIRE leaves it only
-/// exponentially slowly; step along the most negative Hessian eigenvector instead (the sign and
-/// length that lower the energy most). Returns false if no such step lowers the energy.
+/// exponentially slowly; step along the most negative Hessian eigenvector instead (lowering_step).
+/// Returns false if there is no such step.
 bool escape_saddle(Packing& p, NeighbourList& nl, const GradientObjective& f) {
   const auto terms = active_terms(p, nl.pairs(p), true);
   Eigen::VectorXd v;
@@ -47,21 +48,12 @@ bool escape_saddle(Packing& p, NeighbourList& nl, const GradientObjective& f) {
     v = nc.vector;
   }
   Eigen::VectorXd g;
-  const double U0 = f(p.q, g);
-  double best = U0;
-  Eigen::VectorXd best_q = p.q;
-  for (double a : {1e-4, 1e-3, 1e-2, 1e-1}) {
-    for (double sgn : {1.0, -1.0}) {
-      const Eigen::VectorXd q = p.q + sgn * a * v;
-      const double U = f(q, g);
-      if (U < best) {
-        best = U;
-        best_q = q;
-      }
-    }
-  }
-  if (!(best < U0)) return false;
-  p.q = best_q;
+  // Not blocking_pair_step as well: at the fixed box it changed the N = 6, R = 2 map (P by up to
+  // 4e-10 relative, the networks of 24 column events) and three more of the twenty 41 x 101 R = 2
+  // jamming lines of seeds 1-20 then stopped in FIRE stalls.
+  const double a = lowering_step([&](double a) { return f(p.q + a * v, g); });
+  if (std::isnan(a)) return false;
+  p.q += a * v;
   return true;
 }
 

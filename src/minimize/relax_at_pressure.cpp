@@ -8,6 +8,7 @@
 
 #include "minimize/fire.hpp"
 #include "minimize/packing_objective.hpp"
+#include "minimize/saddle_step.hpp"
 #include "model/affine.hpp"
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
@@ -116,7 +117,9 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     res.fire_iterations += fr.iterations;
     if (attempt == 7 || !std::isfinite(fr.energy)) break;  // never return a stepped, unrelaxed state
     // FIRE can stop near a saddle of the enthalpy whose negative curvature is ~P: check the
-    // Hessian in (x, s) and step along its most negative direction if there is one.
+    // Hessian in (x, s) and step along its most negative direction if there is one (by the
+    // enthalpy, else past the pair that blocks it: N = 6 disks, P_t = 1e-7, a disk pressed
+    // between two collinear contacts and blocked within 9e-8 by a third).
     place(x);
     const double lam = std::exp(x[n]);
     const auto terms = active_terms(work, find_pair_images(work, 0.0, PairSearch::automatic), true);
@@ -127,21 +130,15 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     const Eigen::VectorXd v = enthalpy_negative_direction(terms, n, scale, ad, 4.0 * P_t * work.box.area());
     if (v.size() == 0) break;
     Eigen::VectorXd g;
-    const double H0 = f(x, g);
-    double best = H0;
-    Eigen::VectorXd best_x = x;
-    for (double a : {1e-4, 1e-3, 1e-2, 1e-1}) {
-      for (double sgn : {1.0, -1.0}) {
-        const Eigen::VectorXd xt = x + sgn * a * v;
-        const double Ht = f(xt, g);
-        if (Ht < best) {
-          best = Ht;
-          best_x = xt;
-        }
-      }
+    double a = lowering_step([&](double a) { return f(x + a * v, g); });
+    if (std::isnan(a)) {
+      a = blocking_pair_step([&](double a) {
+        place(x + a * v);
+        return work;
+      });
     }
-    if (!(best < H0)) break;
-    x = best_x;
+    if (std::isnan(a)) break;
+    x += a * v;
   }
   place(x);
   p = work;

@@ -354,7 +354,9 @@ TEST(Engine, ARattlerThatStaysARattlerOnItsCageMakesNoEvent) {
 // after that jump ended on the unstable family's symmetric saddle (lambda_min = -6.3e-7), where
 // the mode's gain in enthalpy (~1e-19) is below FIRE's tolerance, and the line stopped there (so
 // did those of seeds 11 and 15). Stepped off the saddle towards a blocking pair, the relaxation
-// ends on the family that holds it.
+// ends on the family that holds it. The jump releases no energy to round-off (|dU| ~ 1e-26 .. 1e-22
+// of U ~ 2e-13): it is of the class of the pitchforks (README), so the classification checks,
+// which ask a jump for dU != 0, are left out.
 Packing symmetric_saddle_state() {
   return test::stored_packing(
       1.0, 0x1.7db9be25b49d3p+1, 0x1.b333333333334p-1,
@@ -369,11 +371,38 @@ TEST(Engine, AJumpOntoASymmetricSaddleStepsOffItOntoAStableFamily) {
   ASSERT_TRUE(r.completed) << r.message;
   test::check_records(r, PathKind::pressure, "symmetric_saddle");
   test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "symmetric_saddle", st);
+  test::check_events(r, PathKind::pressure, 1e-7, "symmetric_saddle", st, test::check_balance | test::check_location);
   const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
   ASSERT_NE(jump, r.events.end()) << "the test is about the jump change at gamma = 0.8592662";
   EXPECT_NEAR(jump->tau, 0.8592662, 1e-6);
+  std::printf("[ measured ] symmetric saddle: jump dU %.1e (U %.1e), dphi %.1e\n", jump->dU,
+              r.families[jump->family_before].samples.back().U, jump->dphi);
   EXPECT_GT(r.families[jump->family_after].samples.front().min_eigenvalue, 0.0);
+}
+
+// N = 6 disk map of seed 13 (41 x 101 grid), jamming line at P_0 = 1e-7: the state at gamma = 0.125.
+// After the change at gamma = 0.14073 the relaxation at fixed pressure stopped on a saddle of the
+// true enthalpy: disk 1 pressed between two collinear contacts, unstable across them (lambda
+// -1e-7) but blocked within 9e-8 by disk 3. No step of 1e-4 .. 1e-1 lowered the enthalpy, the
+// family (disk 1 a rattler) missed P_t by 13 %, and the line stopped there.
+Packing collinear_saddle_state() {
+  return test::stored_packing(
+      1.0, 0x1.7fd566379ac3bp+1, 0x1p-3,
+      {0x1.2e7b68a9136c4p+1, 0x1.db5ba68fac567p+0, 0x1.7b247c0756204p+1, 0x1.542ef8f7b4246p+1,
+       0x1.98daea21cd5c6p+1, 0x1.d09961cba18dp-2, 0x1.0120288a3d20ap+1, 0x1.6bb6ae452e14cp-1,
+       0x1.7707969e5aae4p+0, 0x1.538a05708797ep+1, 0x1.c4a1aa9b2cb07p+1, 0x1.9a9bf03b51056p+0});
+}
+
+TEST(Engine, ARelaxationAtPressureBlockedOnASaddleStepsOffIt) {
+  const PathResult r = follow_path(collinear_saddle_state(),
+                                   test::path_options(PathKind::pressure, 1e-7, 0.16, {}, SampleDetail::moduli));
+  ASSERT_TRUE(r.completed) << r.message;
+  test::check_records(r, PathKind::pressure, "collinear_saddle");
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, "collinear_saddle", st);
+  const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+  ASSERT_NE(jump, r.events.end()) << "the test is about the jump change after gamma = 0.14073";
+  EXPECT_NEAR(jump->tau, 0.14073, 1e-5);
 }
 
 }  // namespace
