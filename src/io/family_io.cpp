@@ -1,7 +1,6 @@
 // Families and events of the continuation engine in HDF5 (FORMATS.md, "Family file").
 #include "io/family_io.hpp"
 
-#include <array>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -102,19 +101,18 @@ void write_events(const H5::Group& g, const std::vector<EventRecord>& ev, const 
   icolumn("n_retyped", [](const EventRecord& e) { return static_cast<std::int64_t>(e.retyped.size()); });
   // The changed terms themselves, one row each: event, list (0 added, 1 removed, 2 retyped), then
   // the term state A, B, a, m1, m2, interior, end.
-  std::vector<std::array<std::int64_t, 9>> rows;
+  Eigen::Index n_rows = 0;
+  for (const EventRecord& e : ev) n_rows += static_cast<Eigen::Index>(e.added.size() + e.removed.size() + e.retyped.size());
+  h5::Int64Matrix terms(n_rows, 9);
+  Eigen::Index r = 0;
   for (std::size_t k = 0; k < ev.size(); ++k) {
     const std::vector<TermState>* lists[] = {&ev[k].added, &ev[k].removed, &ev[k].retyped};
     for (int l = 0; l < 3; ++l) {
       for (const TermState& t : *lists[l]) {
-        rows.push_back({static_cast<std::int64_t>(k), l, t.key.A, t.key.B, t.key.a, t.key.shift.m1, t.key.shift.m2,
-                        t.interior ? 1 : 0, t.end});
+        terms.row(r++) << static_cast<std::int64_t>(k), l, t.key.A, t.key.B, t.key.a, t.key.shift.m1, t.key.shift.m2,
+            t.interior ? 1 : 0, t.end;
       }
     }
-  }
-  h5::Int64Matrix terms(static_cast<Eigen::Index>(rows.size()), 9);
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    for (int c = 0; c < 9; ++c) terms(static_cast<Eigen::Index>(r), c) = rows[r][c];
   }
   h5::write_int64_matrix(g, "terms", terms);
   auto stored = [&](std::size_t k) { return with_state == nullptr || (*with_state)[k] != 0; };
