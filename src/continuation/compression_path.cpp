@@ -11,7 +11,15 @@ PathResult follow_compression(const Packing& start, const EngineOptions& opt, do
   if (opt.kind != PathKind::gamma) throw std::invalid_argument("follow_compression: needs a gamma path");
   PathResult path = follow_path(start, opt);
   for (int again = 0; again < 20 && !path.completed && path.unjammed; ++again) {
-    const CompressionResult cr = compress_to_pressure(path.final_state, P_rejam, opt.compression());
+    CompressionResult cr = compress_to_pressure(path.final_state, P_rejam, opt.compression());
+    if (!cr.converged) {
+      // FIRE can stall in the soft state just past re-jamming (7 columns of the twenty 41 x 101
+      // R = 2 P_end maps stopped there): once more with the soft-mode slides, as the last jump
+      // relaxation of a fixed-gamma path does.
+      CompressionOptions co = opt.compression();
+      co.relax.soft_mode_slides = true;
+      cr = compress_to_pressure(path.final_state, P_rejam, co);
+    }
     if (!cr.converged) break;
     if (packing_fraction(cr.packing) >= opt.tau_end) {
       path.completed = true;
