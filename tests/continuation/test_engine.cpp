@@ -365,14 +365,27 @@ Packing symmetric_saddle_state() {
        0x1.0dc41ea7cc2cdp+1, 0x1.0452b2824d2bep+1, 0x1.831ff5e23bf67p+1, 0x1.f3990cd613faep-1});
 }
 
+// The fixed-P path at P_0 = 1e-7 from a stored jamming-line state to gamma_end, with the record
+// and event checks if it completes.
+PathResult checked_line_path(const Packing& start, double gamma_end, const std::string& label, unsigned checks) {
+  const PathResult r = follow_path(start, test::path_options(PathKind::pressure, 1e-7, gamma_end, {}, SampleDetail::moduli));
+  if (r.completed) {
+    test::check_records(r, PathKind::pressure, label);
+    test::EventStats st;
+    test::check_events(r, PathKind::pressure, 1e-7, label, st, checks);
+  }
+  return r;
+}
+
+std::vector<EventRecord>::const_iterator first_jump(const PathResult& r) {
+  return std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+}
+
 TEST(Engine, AJumpOntoASymmetricSaddleStepsOffItOntoAStableFamily) {
-  const PathResult r = follow_path(symmetric_saddle_state(),
-                                   test::path_options(PathKind::pressure, 1e-7, 0.87, {}, SampleDetail::moduli));
+  const PathResult r = checked_line_path(symmetric_saddle_state(), 0.87, "symmetric_saddle",
+                                         test::check_balance | test::check_location);
   ASSERT_TRUE(r.completed) << r.message;
-  test::check_records(r, PathKind::pressure, "symmetric_saddle");
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "symmetric_saddle", st, test::check_balance | test::check_location);
-  const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+  const auto jump = first_jump(r);
   ASSERT_NE(jump, r.events.end()) << "the test is about the jump change at gamma = 0.8592662";
   EXPECT_NEAR(jump->tau, 0.8592662, 1e-6);
   std::printf("[ measured ] symmetric saddle: jump dU %.1e (U %.1e), dphi %.1e\n", jump->dU,
@@ -394,13 +407,10 @@ Packing collinear_saddle_state() {
 }
 
 TEST(Engine, ARelaxationAtPressureBlockedOnASaddleStepsOffIt) {
-  const PathResult r = follow_path(collinear_saddle_state(),
-                                   test::path_options(PathKind::pressure, 1e-7, 0.16, {}, SampleDetail::moduli));
+  const PathResult r = checked_line_path(collinear_saddle_state(), 0.16, "collinear_saddle",
+                                         test::check_balance | test::check_location | test::check_classification);
   ASSERT_TRUE(r.completed) << r.message;
-  test::check_records(r, PathKind::pressure, "collinear_saddle");
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "collinear_saddle", st);
-  const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+  const auto jump = first_jump(r);
   ASSERT_NE(jump, r.events.end()) << "the test is about the jump change after gamma = 0.14073";
   EXPECT_NEAR(jump->tau, 0.14073, 1e-5);
 }
