@@ -564,10 +564,16 @@ Engine::Root Engine::locate_root(const Point& base, const TestFunction& f, const
   // The bracket is locate_tol wide, so a fast term can still be rate * locate_tol from its
   // root there, which a fresh force evaluation sees: one Newton step in tau onto the root, kept
   // if the value there is zero within round-off.
+  // Never past the end of the step: where the value at the bracket is far from zero (a test
+  // function that jumps across the bracket), the linear step can leave the step, and the root of
+  // the family's smooth continuation found there is no event of this step (N = 6, R = 2 line of
+  // P_end seed 7: a type change placed at gamma = 0.151 from the step 0.0371 .. 0.0448; the path
+  // skipped that stretch, and a grid sample in it, solved from 0.0371, failed).
   auto onto_root = [&](double tau) {
     const ValueRate v = seen.at(tau);
     if (!(v.value > 0) || !(m_dir * v.rate < 0)) return tau;
     const double t2 = tau + v.value / std::abs(v.rate) * m_dir;
+    if (m_dir * (t2 - hi.tau) > 0) return tau;
     const double v2 = value(t2).value;
     return v2 > -eps && v2 < v.value ? t2 : tau;
   };

@@ -415,5 +415,43 @@ TEST(Engine, ARelaxationAtPressureBlockedOnASaddleStepsOffIt) {
   EXPECT_NEAR(jump->tau, 0.14073, 1e-5);
 }
 
+// N = 6, R = 2 map of seed 7 (41 x 101 grid), jamming line at P_0 = 1e-7: the state at gamma =
+// 0.025. In the step 0.0371 .. 0.0448 a type change's test function falls from 6e-4 to below zero
+// across the located bracket; the root finder's last Newton step from there went 0.116 past the
+// step, to where the family's smooth continuation has its root, and the event was placed at gamma
+// = 0.151. The path skipped that stretch, and its grid samples were solved from gamma = 0.0371
+// (the one at 0.1 failed, and the map had no jamming-line state there).
+Packing long_root_step_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.0ef325273a29ap+2, 0x1.999999999999ap-6,
+      {-0x1.2292b3656588p-3, 0x1.4725cdb7d3905p+0, 0x1.75b5c0127bbf4p+0, 0x1.795cc2b679388p+0,
+       0x1.9a1db3f1a9d7dp+0, 0x1.d4f0bc430fd7bp+1, 0x1.aaa2028be1b0cp+1, 0x1.3ae90d91d1daap+1,
+       0x1.d4f0bbba5e1b2p+1, 0x1.449cda06f050fp-1, 0x1.a3474997f8809p+1, -0x1.583cbf05439a5p+0,
+       0x1.4d3e162e3a733p+1, -0x1.7edf0d40e582fp-1, -0x1.4f4eae98a5719p+1, 0x1.1fb94c7351e2dp+1,
+       0x1.5352cb422f72ep-1, -0x1.4f4eaec291cf3p+1});
+}
+
+TEST(Engine, AnEventIsLocatedInsideTheStepThatCrossedIt) {
+  // The line's own steps (to gamma = 0.06, samples at the grid), and only the first 12 events: from
+  // gamma = 0.04189 on the path meets a run of contact closings 1e-6 apart (README "Known
+  // limitations"), 762 of them on the whole line.
+  EngineOptions o = test::path_options(PathKind::pressure, 1e-7, 0.06, {0.0375, 0.05}, SampleDetail::basic);
+  o.max_events = 12;
+  const PathResult r = follow_path(long_root_step_state(), o);
+  ASSERT_EQ(r.events.size(), 12u) << r.message;
+  for (const EventRecord& e : r.events) EXPECT_LT(e.tau, 0.045) << to_string(e.kind) << " past the step that crossed it";
+  // The type change of the step 0.0371 .. 0.0448, where its test function crosses.
+  const auto tc = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) {
+    return e.kind == EventKind::type_change && e.tau > 0.0371;
+  });
+  ASSERT_NE(tc, r.events.end()) << "the test is about the type change near gamma = 0.0410";
+  EXPECT_NEAR(tc->tau, 0.0410085490, 1e-8);
+  bool sampled = false;
+  for (const FamilyRecord& f : r.families) {
+    for (const Sample& s : f.samples) sampled |= std::abs(s.gamma - 0.0375) < 1e-12;
+  }
+  EXPECT_TRUE(sampled) << "no sample at gamma = 0.0375";
+}
+
 }  // namespace
 }  // namespace phigamma
