@@ -1,6 +1,7 @@
 // Leaving a saddle along its unstable mode.
 #include "minimize/saddle_step.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
