@@ -262,21 +262,28 @@ Packing two_instabilities_state() {
        0x1.a9c5c5eed5ae8p+0, 0x1.35e2901c70bf2p+0});
 }
 
-// A compression at fixed gamma (a map column) through both instabilities, under the balance and
-// classification checks of check_events (the Events cases are pressure and phi paths). Not the
-// location check: a window past the pitchfork its corrector lands on the mirror branch, which
-// touches the old family there, and finds it stable.
-/// A compression at fixed gamma of `start` to phi_end (moduli at the samples); if it completes,
-/// under check_records and the balance and classification checks of check_events.
-PathResult checked_compression(const Packing& start, double phi_end, const std::string& label, test::EventStats& st) {
-  const PathResult r = follow_path(start, test::path_options(PathKind::gamma, 0.0, phi_end, {}, SampleDetail::moduli));
+/// The path of `kind` (P_t = P for pressure paths) from a stored map state to tau_end, with moduli
+/// at its samples; if it completes, under check_records and the `checks` of check_events.
+PathResult checked_path(const Packing& start, PathKind kind, double P, double tau_end, const std::string& label,
+                        unsigned checks, test::EventStats& st) {
+  const PathResult r = follow_path(start, test::path_options(kind, P, tau_end, {}, SampleDetail::moduli));
   if (r.completed) {
-    test::check_records(r, PathKind::gamma, label);
-    test::check_events(r, PathKind::gamma, 0.0, label, st, test::check_balance | test::check_classification);
+    test::check_records(r, kind, label);
+    test::check_events(r, kind, P, label, st, checks);
   }
   return r;
 }
 
+/// A compression at fixed gamma (a map column) to phi_end under the balance and classification
+/// checks.
+PathResult checked_compression(const Packing& start, double phi_end, const std::string& label, test::EventStats& st) {
+  return checked_path(start, PathKind::gamma, 0.0, phi_end, label, test::check_balance | test::check_classification, st);
+}
+
+// A compression at fixed gamma (a map column) through both instabilities, under the balance and
+// classification checks of check_events (the Events cases are pressure and phi paths). Not the
+// location check: a window past the pitchfork its corrector lands on the mirror branch, which
+// touches the old family there, and finds it stable.
 TEST(Engine, JumpChangesOfACompressionAtFixedGammaPassTheEventChecks) {
   test::EventStats st;
   const PathResult r = checked_compression(two_instabilities_state(), 0.907, "gamma_0.6525", st);
@@ -365,16 +372,10 @@ Packing symmetric_saddle_state() {
        0x1.0dc41ea7cc2cdp+1, 0x1.0452b2824d2bep+1, 0x1.831ff5e23bf67p+1, 0x1.f3990cd613faep-1});
 }
 
-// The fixed-P path at P_0 = 1e-7 from a stored jamming-line state to gamma_end, with the record
-// and event checks if it completes.
+/// The fixed-P path at P_0 = 1e-7 from a stored jamming-line state to gamma_end, under `checks`.
 PathResult checked_line_path(const Packing& start, double gamma_end, const std::string& label, unsigned checks) {
-  const PathResult r = follow_path(start, test::path_options(PathKind::pressure, 1e-7, gamma_end, {}, SampleDetail::moduli));
-  if (r.completed) {
-    test::check_records(r, PathKind::pressure, label);
-    test::EventStats st;
-    test::check_events(r, PathKind::pressure, 1e-7, label, st, checks);
-  }
-  return r;
+  test::EventStats st;
+  return checked_path(start, PathKind::pressure, 1e-7, gamma_end, label, checks, st);
 }
 
 std::vector<EventRecord>::const_iterator first_jump(const PathResult& r) {
