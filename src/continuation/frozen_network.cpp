@@ -26,6 +26,17 @@ std::vector<int> by_magnitude(const Eigen::VectorXd& lam) {
   return order;
 }
 
+/// Index of the smallest eigenvalue that is not one of the n_zero gauge modes (those of smallest
+/// magnitude), or -1 if there is none.
+int lowest_beyond_gauge(const Eigen::VectorXd& lam, int n_zero) {
+  const std::vector<int> order = by_magnitude(lam);
+  int lowest = -1;
+  for (int k = std::min(n_zero, static_cast<int>(order.size())); k < static_cast<int>(order.size()); ++k) {
+    if (lowest < 0 || lam[order[k]] < lam[lowest]) lowest = order[k];
+  }
+  return lowest;
+}
+
 }  // namespace
 
 GaugedSolve gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b, int n_zero) {
@@ -69,12 +80,8 @@ double gauged_min_eigenvalue(const Eigen::MatrixXd& M, int n_zero) {
   if (M.rows() == 0) return -std::numeric_limits<double>::infinity();
   // The same eigenvalues as gauged_solve's decomposition (eigenvectors do not change them).
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
-  const Eigen::VectorXd& lam = es.eigenvalues();
-  const int n = static_cast<int>(lam.size());
-  const std::vector<int> order = by_magnitude(lam);
-  double out = std::numeric_limits<double>::infinity();
-  for (int k = std::min(n_zero, n); k < n; ++k) out = std::min(out, lam[order[k]]);
-  return out;
+  const int lowest = lowest_beyond_gauge(es.eigenvalues(), n_zero);
+  return lowest < 0 ? std::numeric_limits<double>::infinity() : es.eigenvalues()[lowest];
 }
 
 namespace {
@@ -213,15 +220,14 @@ GaugedSparseMatrix FrozenNetwork::sparse_stability_matrix(const Packing& p, Path
 
 double FrozenNetwork::stability(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
   if (m_sparse) return sparse_stability_matrix(p, kind, e, e.P).min_eigenvalue();
-  return gauged_min_eigenvalue(stability_matrix(p, kind, e, e.P),
-                               2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes));
+  return gauged_min_eigenvalue(stability_matrix(p, kind, e, e.P), gauge_mode_count());
 }
 
 CorrectorResult FrozenNetwork::correct(Packing& p, PathKind kind, double P_target, FrozenEvaluation* at_end,
                                        bool quick_floor) const {
   CorrectorResult res;
   const int n = static_cast<int>(m_dofs.size());
-  const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
+  const int n_zero = gauge_mode_count();
   // Merit in force units: max |dU/dq| and, for pressure paths, |P - P_t| L.
   auto merit = [&](const FrozenEvaluation& e, const Packing& s) {
     const double r = n > 0 ? e.g.cwiseAbs().maxCoeff() : 0.0;
@@ -307,7 +313,7 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
                                bool with_min_eigenvalue) const {
   Tangent t;
   const int n = static_cast<int>(m_dofs.size());
-  const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
+  const int n_zero = gauge_mode_count();
   t.v = Eigen::VectorXd::Zero(p.n_dof());
   Eigen::VectorXd rhs(n + (kind == PathKind::pressure ? 1 : 0));
   switch (kind) {
@@ -350,15 +356,10 @@ Tangent FrozenNetwork::tangent(const Packing& p, PathKind kind, const FrozenEval
 Tangent FrozenNetwork::unstable_mode(const Packing& p, PathKind kind, const FrozenEvaluation& e) const {
   Tangent t;
   const int n = static_cast<int>(m_dofs.size());
-  const int n_zero = 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes);
   if (m_sparse || n == 0) return t;
   const Eigen::MatrixXd K = stability_matrix(p, kind, e, e.P);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (K + K.transpose()));
-  const std::vector<int> order = by_magnitude(es.eigenvalues());
-  int lowest = -1;
-  for (int k = std::min(n_zero, static_cast<int>(order.size())); k < static_cast<int>(order.size()); ++k) {
-    if (lowest < 0 || es.eigenvalues()[order[k]] < es.eigenvalues()[lowest]) lowest = order[k];
-  }
+  const int lowest = lowest_beyond_gauge(es.eigenvalues(), gauge_mode_count());
   if (lowest < 0 || !(es.eigenvalues()[lowest] < 0)) return t;
   const Eigen::VectorXd x = es.eigenvectors().col(lowest);
   t.v = Eigen::VectorXd::Zero(p.n_dof());

@@ -2,6 +2,7 @@
 // projection states, its Newton corrector, tangent and test functions (MODEL.md section 10).
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
@@ -103,6 +104,9 @@ class FrozenNetwork {
   Eigen::MatrixXd stability_matrix(const Packing& p, PathKind kind, const FrozenEvaluation& e,
                                    double P_target) const;
   Eigen::VectorXd without_translations(const Eigen::VectorXd& v) const;
+  /// Zero modes of the stability matrix: the two translations, the sliders' axial modes and any
+  /// collective floppy modes.
+  int gauge_mode_count() const { return 2 + m_floppy.n_sliders + std::max(0, m_floppy.extra_zero_modes); }
   /// The translations as gauge modes of the stability matrix (a zero row for the scaling unknown
   /// of pressure paths).
   Eigen::MatrixXd translation_gauge(PathKind kind) const;
