@@ -220,8 +220,8 @@ class Engine {
   /// One relaxation of relax_after_jump: method 0 the path's own (FIRE on the enthalpy for
   /// pressure paths, at the fixed box otherwise), method 1 the fallback.
   Settled settle_after_jump(Packing& past, int method);
-  /// Step p off a saddle of the current family along its unstable mode (lowering_step on the true
-  /// energy, enthalpy on pressure paths, else blocking_pair_step); false if there is no such step.
+  /// Step p off a saddle of the current family along its unstable mode (saddle_step on the true
+  /// energy, enthalpy on pressure paths); false if there is no such step.
   bool step_off_saddle(Packing& p) const;
   bool cage_rattler(Point& cur, const Point& caged);
   double dir() const { return m_dir; }
@@ -938,8 +938,7 @@ bool Engine::step_off_saddle(Packing& p) const {
     const double U = energy(active_terms(s, find_pair_images(s, 0.0, PairSearch::automatic), false));
     return m_opt.kind == PathKind::pressure ? U + m_opt.P_target * s.box.area() : U;
   };
-  double a = lowering_step(objective);
-  if (std::isnan(a)) a = blocking_pair_step(moved);
+  const double a = saddle_step(objective, moved);
   if (std::isnan(a)) return false;
   Packing s = moved(a);
   if (has_crossed_segments(s)) return false;

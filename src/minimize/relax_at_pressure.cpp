@@ -130,13 +130,11 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     const Eigen::VectorXd v = enthalpy_negative_direction(terms, n, scale, ad, 4.0 * P_t * work.box.area());
     if (v.size() == 0) break;
     Eigen::VectorXd g;
-    double a = lowering_step([&](double a) { return f(x + a * v, g); });
-    if (std::isnan(a)) {
-      a = blocking_pair_step([&](double a) {
-        place(x + a * v);
-        return work;
-      });
-    }
+    const double a = saddle_step([&](double a) { return f(x + a * v, g); },
+                                 [&](double a) {
+                                   place(x + a * v);
+                                   return work;
+                                 });
     if (std::isnan(a)) break;
     x += a * v;
   }

@@ -58,4 +58,9 @@ double blocking_pair_step(const std::function<Packing(double)>& moved) {
   return (side == 0 ? 1.5 : -1.5) * closing[side];
 }
 
+double saddle_step(const std::function<double(double)>& objective, const std::function<Packing(double)>& moved) {
+  const double a = lowering_step(objective);
+  return std::isnan(a) ? blocking_pair_step(moved) : a;
+}
+
 }  // namespace phigamma

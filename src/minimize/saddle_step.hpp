@@ -21,4 +21,8 @@ double lowering_step(const std::function<double(double)>& objective);
 /// there ends on the state that the pair holds.
 double blocking_pair_step(const std::function<Packing(double)>& moved);
 
+/// lowering_step, else blocking_pair_step (the relaxation at fixed pressure and the engine's
+/// jump relaxations; relax() at the fixed box uses lowering_step alone).
+double saddle_step(const std::function<double(double)>& objective, const std::function<Packing(double)>& moved);
+
 }  // namespace phigamma

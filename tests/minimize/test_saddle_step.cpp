@@ -52,5 +52,17 @@ TEST(SaddleStep, BlockingPairIsNaNWithNoPairWithinReach) {
   EXPECT_TRUE(std::isnan(blocking_pair_step(moved)));
 }
 
+TEST(SaddleStep, TakesTheLoweringStepFirstAndTheBlockingPairElse) {
+  const double gap = 4e-7;
+  const Packing p = two_disks(gap);
+  auto moved = [&](double a) {
+    Packing s = p;
+    s.q[2] -= a;
+    return s;
+  };
+  EXPECT_EQ(saddle_step([](double a) { return -a * a; }, moved), 1e-1);
+  EXPECT_NEAR(saddle_step([](double a) { return a * a; }, moved), 1.5 * gap, 1e-6 * gap);
+}
+
 }  // namespace
 }  // namespace phigamma
