@@ -165,6 +165,31 @@ H5::DataSet open_dataset(const H5::Group& parent, const std::string& name, Want 
   return ds;
 }
 
+/// How a dataset of `bytes` bytes is stored. Small ones (most datasets of a map or family file:
+/// a family's samples, an event's packings) keep their data in their object header (compact
+/// layout), which saves the separate allocation; large ones (the n_gamma x n_phi grids, mostly
+/// zeros below the jamming line and runs of equal family ids) are chunked and deflated. Both are
+/// read transparently by any HDF5 reader (h5py included).
+H5::DSetCreatPropList storage_layout(const std::vector<hsize_t>& dims, hsize_t bytes) {
+  constexpr hsize_t kCompactBytes = 8 * 1024;  // below the 64 KiB object-header limit
+  constexpr hsize_t kDeflateBytes = 64 * 1024;
+  H5::DSetCreatPropList dcpl;
+  H5Pset_obj_track_times(dcpl.getId(), 0);  // no creation times: the same data, the same bytes
+  if (bytes == 0 || dims.empty()) return dcpl;
+  if (bytes <= kCompactBytes) {
+    dcpl.setLayout(H5D_COMPACT);
+  } else if (bytes >= kDeflateBytes) {
+    std::vector<hsize_t> chunk = dims;
+    // Chunks of whole rows, about 64 KiB each.
+    hsize_t row = bytes / dims[0];
+    chunk[0] = std::clamp<hsize_t>(kDeflateBytes / std::max<hsize_t>(row, 1), 1, dims[0]);
+    dcpl.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    dcpl.setShuffle();
+    dcpl.setDeflate(6);
+  }
+  return dcpl;
+}
+
 /// Create (replacing a dataset of the same name) and fill a dataset of the given shape.
 void write_dataset(const H5::Group& parent, const std::string& name, const H5::DataType& file_type,
                    const H5::DataType& mem_type, const std::vector<hsize_t>& dims,
@@ -178,9 +203,10 @@ void write_dataset(const H5::Group& parent, const std::string& name, const H5::D
   guarded("cannot write " + what, [&] {
     if (existing == H5O_TYPE_DATASET) parent.unlink(name);
     const H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
-    H5::DataSet ds = parent.createDataSet(name, file_type, space);
     hsize_t n = 1;
     for (hsize_t d : dims) n *= d;
+    H5::DSetCreatPropList dcpl = storage_layout(dims, n * file_type.getSize());
+    H5::DataSet ds = parent.createDataSet(name, file_type, space, dcpl);
     if (n > 0) {  // an empty Eigen vector may have a null data pointer
       // A type conversion (variable-length strings) otherwise uses a zeroed 1 MiB buffer per
       // write, which dominated writing map checkpoints with many small datasets.
@@ -221,7 +247,11 @@ std::string describe(const H5::H5Object& obj) {
 H5::H5File create_file(const std::string& path) {
   silence_errors();
   try {
-    return H5::H5File(path, H5F_ACC_TRUNC);
+    // The 1.8 file format, which stores the links and attributes of small groups in their
+    // object header (see require_group): a map file holds ~800 family groups.
+    H5::FileAccPropList fapl;
+    fapl.setLibverBounds(H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    return H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
   } catch (const H5::Exception&) {
     fail("cannot create HDF5 file '" + path + "' (does the directory exist and is it writable?)");
   }
@@ -285,8 +315,20 @@ H5::Group require_group(const H5::Group& parent, const std::string& path) {
       fail("cannot create group '" + path + "' in " + describe(parent) + ": '" + prefix +
            "' exists and is not a group");
     }
-    guarded("cannot create group '" + prefix + "' in " + describe(parent),
-            [&] { parent.createGroup(prefix); });
+    guarded("cannot create group '" + prefix + "' in " + describe(parent), [&] {
+      // Up to 32 links and 32 attributes in the group's object header (compact storage); above
+      // that a fractal heap and B-tree (dense). The default switches at 8, and dense storage
+      // costs kilobytes per group: a family's samples group holds 16 datasets, a family 18
+      // attributes. No creation times, as for datasets.
+      const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+      H5Pset_link_phase_change(gcpl, 32, 24);
+      H5Pset_attr_phase_change(gcpl, 32, 24);
+      H5Pset_obj_track_times(gcpl, 0);
+      const hid_t g = H5Gcreate2(parent.getId(), prefix.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+      H5Pclose(gcpl);
+      if (g < 0) throw H5::GroupIException("H5Gcreate2", "failed");
+      H5Gclose(g);
+    });
   }
   return guarded("cannot open group '" + path + "' in " + describe(parent),
                  [&] { return parent.openGroup(path.empty() ? "." : path); });

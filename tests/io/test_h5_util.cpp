@@ -166,6 +166,39 @@ TEST_F(io_H5Util, Int64MatrixRoundTripKeepsShape) {
   EXPECT_EQ(h5::read_int64_matrix(file, "family"), m);
 }
 
+TEST_F(io_H5Util, SmallDatasetsAreCompactAndLargeGridsDeflatedByRows) {
+  h5::write_double_dataset(file, "gamma", std::vector<double>(16, 0.5));
+  Eigen::MatrixXd grid = Eigen::MatrixXd::Zero(401, 401);
+  grid.bottomRightCorner(200, 150).setConstant(1e-3);
+  h5::write_double_matrix(file, "P", grid);
+  const H5::DSetCreatPropList small = file.openDataSet("gamma").getCreatePlist();
+  EXPECT_EQ(small.getLayout(), H5D_COMPACT);
+  const H5::DSetCreatPropList large = file.openDataSet("P").getCreatePlist();
+  ASSERT_EQ(large.getLayout(), H5D_CHUNKED);
+  hsize_t chunk[2] = {0, 0};
+  large.getChunk(2, chunk);
+  EXPECT_EQ(chunk[1], 401u);  // whole rows
+  EXPECT_GE(chunk[0], 1u);
+  EXPECT_EQ(large.getNfilters(), 2);  // shuffle and deflate
+  // Stored far below its 1.28 MB (mostly zeros), and read back exactly.
+  EXPECT_LT(file.openDataSet("P").getStorageSize(), 100000u);
+  EXPECT_EQ(h5::read_double_matrix(file, "P"), grid);
+}
+
+TEST_F(io_H5Util, GroupsOfUpTo32LinksAndAttributesKeepThemInTheirHeader) {
+  const H5::Group g = h5::require_group(file, "/families/0/samples");
+  for (int k = 0; k < 16; ++k) h5::write_double_dataset(g, "d" + std::to_string(k), std::vector<double>{1.0 * k});
+  for (int k = 0; k < 18; ++k) h5::write_double_attribute(g, "a" + std::to_string(k), k);
+  H5G_info_t info;
+  ASSERT_GE(H5Gget_info(g.getId(), &info), 0);
+  EXPECT_EQ(info.storage_type, H5G_STORAGE_TYPE_COMPACT);
+  EXPECT_EQ(info.nlinks, 16u);
+  H5O_info_t oinfo;
+  ASSERT_GE(H5Oget_info2(g.getId(), &oinfo, H5O_INFO_ALL), 0);
+  EXPECT_EQ(oinfo.meta_size.attr.heap_size, 0u);  // no dense attribute storage
+  EXPECT_EQ(h5::read_double_attribute(g, "a17"), 17.0);
+}
+
 TEST_F(io_H5Util, RankIsChecked) {
   h5::write_double_matrix(file, "P", Eigen::MatrixXd::Zero(2, 2));
   h5::write_double_dataset(file, "v", std::vector<double>{1, 2});
