@@ -823,7 +823,9 @@ bool Engine::relax_after_jump(Packing& past) {
   // 4 of the 9 jamming lines of those maps that stopped early went on, but the slow N = 16, R = 2,
   // P = 1e-5 path of seed 3 went on past its failed jump to an instability that the event checks
   // cannot re-solve 1e-8 before it (lambda_min 6e-6 at the event), as with the slides always on.
-  // Not understood yet.
+  // That event is no fold: a rod of its family is a slider whose axial (gauge) mode stiffens and
+  // carries a growing force, which Newton cannot remove, and the family ends where the residual
+  // passes the corrector's 1e-12 (README "Algorithms", the soft-mode slide).
   // Where both methods end on a saddle of their family (the first is kept), the state is stepped
   // off it (step_off_saddle) and relaxed again by the method that found it. Only paths that
   // stopped there before change.

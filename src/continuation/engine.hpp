@@ -54,7 +54,8 @@ struct EngineOptions {
   /// compression() below: on the slow N = 16 paths at P = 1e-5 they let relaxations end in other
   /// minima (or the same to round-off), and the paths then met a point change with |dU| / U = 5e-10
   /// (the polish moved the state by 4e-11 along a soft mode), a sample whose recorded P was 1.2e-8
-  /// off P_t, and an instability whose family the checks cannot re-solve 1e-8 before it; not
+  /// off P_t, and an instability whose family the checks cannot re-solve 1e-8 before it (a slider
+  /// whose gauge mode carries a growing force; README "Algorithms"). The first two are not
   /// understood yet. Fixed-gamma and fixed-phi paths relax a second time with the slides where
   /// the first relaxation ends with no stable family (see Engine::relax_after_jump).
   RelaxOptions relax = jump_relax_options();
