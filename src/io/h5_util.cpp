@@ -175,6 +175,9 @@ H5::DSetCreatPropList storage_layout(const std::vector<hsize_t>& dims, hsize_t b
   constexpr hsize_t kDeflateBytes = 64 * 1024;
   H5::DSetCreatPropList dcpl;
   H5Pset_obj_track_times(dcpl.getId(), 0);  // no creation times: the same data, the same bytes
+  // Datasets carry no attributes here: without the hint each object header is allocated with
+  // room for them (~180 bytes unused per dataset, 2.4 MB of a map file).
+  H5Pset_dset_no_attrs_hint(dcpl.getId(), 1);
   if (bytes == 0 || dims.empty()) return dcpl;
   if (bytes <= kCompactBytes) {
     dcpl.setLayout(H5D_COMPACT);

@@ -1,6 +1,7 @@
 // Tests of src/io/h5_util: round trips of every helper, stored layout, and the error messages.
 #include "io/h5_util.hpp"
 
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -173,6 +174,12 @@ TEST_F(io_H5Util, SmallDatasetsAreCompactAndLargeGridsDeflatedByRows) {
   h5::write_double_matrix(file, "P", grid);
   const H5::DSetCreatPropList small = file.openDataSet("gamma").getCreatePlist();
   EXPECT_EQ(small.getLayout(), H5D_COMPACT);
+  // Its object header has no room left for attributes (datasets carry none here).
+  H5O_info_t oinfo;
+  ASSERT_GE(H5Oget_info_by_name2(file.getId(), "gamma", &oinfo, H5O_INFO_HDR, H5P_DEFAULT), 0);
+  std::printf("[ measured ] compact dataset of 16 doubles: object header %llu bytes, %llu free\n",
+              static_cast<unsigned long long>(oinfo.hdr.space.total), static_cast<unsigned long long>(oinfo.hdr.space.free));
+  EXPECT_LT(oinfo.hdr.space.free, 64u);
   const H5::DSetCreatPropList large = file.openDataSet("P").getCreatePlist();
   ASSERT_EQ(large.getLayout(), H5D_CHUNKED);
   hsize_t chunk[2] = {0, 0};
