@@ -184,7 +184,7 @@ H5::DSetCreatPropList storage_layout(const std::vector<hsize_t>& dims, hsize_t b
   } else if (bytes >= kDeflateBytes) {
     std::vector<hsize_t> chunk = dims;
     // Chunks of whole rows, about 64 KiB each.
-    hsize_t row = bytes / dims[0];
+    const hsize_t row = bytes / dims[0];
     chunk[0] = std::clamp<hsize_t>(kDeflateBytes / std::max<hsize_t>(row, 1), 1, dims[0]);
     dcpl.setChunk(static_cast<int>(chunk.size()), chunk.data());
     dcpl.setShuffle();
