@@ -9,6 +9,13 @@ FocusSegment focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& uA,
                            const Eigen::Vector2d& uB, double l_A, double l_B, int a, Projection mode,
                            int end, bool want_hessian) {
   FocusSegment g;
+  focus_segment(d, uA, uB, l_A, l_B, a, mode, end, want_hessian, g);
+  return g;
+}
+
+void focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& uA, const Eigen::Vector2d& uB, double l_A,
+                   double l_B, int a, Projection mode, int end, bool want_hessian, FocusSegment& g) {
+  g.end = 0;
   const Eigen::Vector2d uAp(-uA.y(), uA.x());
   const Eigen::Vector2d uBp(-uB.y(), uB.x());
   const double alB = a * l_B;
@@ -40,7 +47,7 @@ FocusSegment focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& uA,
   const double n_uAp = g.n.dot(uAp);
   const double n_uBp = g.n.dot(uBp);
   g.grad << g.n.x(), g.n.y(), -g.s * n_uAp, alB * n_uBp;
-  if (!want_hessian) return g;
+  if (!want_hessian) return;
 
   g.hess.setZero();
   if (g.interior) {
@@ -59,7 +66,6 @@ FocusSegment focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& uA,
     g.hess(2, 2) += g.s * g.n.dot(uA);
     g.hess(3, 3) += -alB * g.n.dot(uB);
   }
-  return g;
 }
 
 FocusSegment focus_segment(const Eigen::Vector2d& d, double theta_A, double theta_B, double l_A,

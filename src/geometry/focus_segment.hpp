@@ -36,6 +36,9 @@ struct FocusSegment {
 FocusSegment focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& u_A,
                            const Eigen::Vector2d& u_B, double l_A, double l_B, int a, Projection mode,
                            int end, bool want_hessian);
+/// The same into g (every field the mode sets is written; the Hessian only if requested).
+void focus_segment(const Eigen::Vector2d& d, const Eigen::Vector2d& u_A, const Eigen::Vector2d& u_B, double l_A,
+                   double l_B, int a, Projection mode, int end, bool want_hessian, FocusSegment& g);
 /// Convenience form taking the angles theta_A, theta_B [rad].
 FocusSegment focus_segment(const Eigen::Vector2d& d, double theta_A, double theta_B, double l_A,
                            double l_B, int a, Projection mode, int end, bool want_hessian);

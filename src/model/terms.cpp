@@ -26,6 +26,12 @@ Term evaluate_term(const Packing& p, const TermKey& key, Projection mode, int en
 Term evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key,
                    Projection mode, int end, bool hessian) {
   Term t;
+  evaluate_term(p, axes, key, mode, end, hessian, t);
+  return t;
+}
+
+void evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key, Projection mode,
+                   int end, bool hessian, Term& t) {
   t.key = key;
   t.sigma = 0.5 * (p.sigma[key.A] + p.sigma[key.B]);
   t.d = p.centre(key.B) - p.centre(key.A) + p.box.shift(key.shift.m1, key.shift.m2);
@@ -36,15 +42,14 @@ Term evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, c
   const bool disk = p.shape == Shape::disk;
   // Disks: l = 0 gives r = |d| through the clamped branch.
   const Projection m = disk ? Projection::clamped : mode;
-  t.g = focus_segment(t.d, t.u_A, t.u_B, p.half_length[key.A], p.half_length[key.B],
-                      disk ? 1 : key.a, m, disk ? 1 : end, hessian);
+  focus_segment(t.d, t.u_A, t.u_B, p.half_length[key.A], p.half_length[key.B], disk ? 1 : key.a, m,
+                disk ? 1 : end, hessian, t.g);
   const SpringLaw law{p.epsilon};
   t.V = law.extended_energy(t.g.r, t.sigma);
   t.dV = law.extended_slope(t.g.r, t.sigma);
   t.d2V = law.extended_curvature(t.sigma);
   t.dof_A = {p.dof_x(key.A), p.dof_y(key.A), p.dof_theta(key.A)};
   t.dof_B = {p.dof_x(key.B), p.dof_y(key.B), p.dof_theta(key.B)};
-  return t;
 }
 
 namespace {
@@ -116,7 +121,7 @@ void frozen_terms(const Packing& p, const std::vector<TermState>& network, bool 
   const auto axes = particle_axes(p);
   for (std::size_t k = 0; k < network.size(); ++k) {
     const TermState& s = network[k];
-    out[k] = evaluate_term(p, axes, s.key, s.interior ? Projection::interior : Projection::clamped, s.end, hessian);
+    evaluate_term(p, axes, s.key, s.interior ? Projection::interior : Projection::clamped, s.end, hessian, out[k]);
   }
 }
 

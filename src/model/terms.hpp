@@ -69,6 +69,9 @@ Term evaluate_term(const Packing& p, const TermKey& key, Projection mode, int en
 /// The same with the unit axes of all particles precomputed (axes[i] = u_i).
 Term evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key,
                    Projection mode, int end, bool hessian);
+/// The same into t (its storage is reused).
+void evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key, Projection mode,
+                   int end, bool hessian, Term& t);
 /// u_i = (cos theta_i, sin theta_i) for every particle ((1, 0) for disks).
 std::vector<Eigen::Vector2d> particle_axes(const Packing& p);
 
