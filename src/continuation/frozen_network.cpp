@@ -71,7 +71,24 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
   // M restricted to the complement of span(Z) = (M + c Z Z^T)^-1 there; one LDLT instead of an
   // eigendecomposition (c of the order of M's diagonal keeps the sum well conditioned).
   const double c = std::max(M.diagonal().cwiseAbs().maxCoeff(), 1e-300);
-  const Eigen::MatrixXd Ms = 0.5 * (M + M.transpose()) + c * Z * Z.transpose();
+  // Ms = (M + M^T) / 2 + c Z Z^T, entry by entry in the order Eigen's product kernel sums them
+  // (its general product costs more than the sum itself for the few columns of Z).
+  const int n = static_cast<int>(M.rows()), k = static_cast<int>(Z.cols());
+  Eigen::MatrixXd Ms(n, n);
+  const double *m = M.data(), *z = Z.data();
+  double* o = Ms.data();
+  for (int b = 0; b < n; ++b) {
+    for (int a = 0; a < n; ++a) {
+      double zz = 0;
+      if (k == 2) {
+        zz = z[a] * z[b];
+        zz += z[a + n] * z[b + n];
+      } else {
+        for (int i = 0; i < k; ++i) zz += z[a + i * n] * z[b + i * n];
+      }
+      o[a + b * n] = 0.5 * (m[a + b * n] + m[b + a * n]) + c * zz;
+    }
+  }
   Eigen::MatrixXd x = Ms.ldlt().solve(b - Z * (Z.transpose() * b));
   return x - Z * (Z.transpose() * x);
 }
@@ -89,21 +106,36 @@ namespace {
 /// Pi H Pi with Pi = I - T T^T (T: orthonormal columns), as H - T W^T - W T^T + T (T^T W) T^T
 /// with W = H T: matrix-vector products only (two dense n x n products cost more at small n).
 /// H is symmetric; the result is made exactly symmetric.
+/// The loop of projected() for K = T.cols() columns: the operations, in the order, of
+///   v = H(a, b); for i: { v -= T(a, i) W(b, i) + W(a, i) T(b, i); for j: v += T(a, i) S(i, j) T(b, j); }
+/// on raw column-major storage (K = 2, the translations, is unrolled by the compiler).
+template <int K>
+void project_into(const Eigen::MatrixXd& H, const double* t, const double* w, const double* s, int n, int k,
+                  double* o) {
+  const int kk = K > 0 ? K : k;
+  for (int b = 0; b < n; ++b) {
+    for (int a = b; a < n; ++a) {
+      double v = H(a, b);
+      for (int i = 0; i < kk; ++i) {
+        const double tai = t[a + i * n];
+        v -= tai * w[b + i * n] + w[a + i * n] * t[b + i * n];
+        for (int j = 0; j < kk; ++j) v += tai * s[i + j * kk] * t[b + j * n];
+      }
+      o[a + b * n] = o[b + a * n] = v;
+    }
+  }
+}
+
 Eigen::MatrixXd projected(const Eigen::MatrixXd& H, const Eigen::MatrixXd& T) {
   const int n = static_cast<int>(H.rows()), k = static_cast<int>(T.cols());
   Eigen::MatrixXd W(n, k);
   for (int j = 0; j < k; ++j) W.col(j).noalias() = H * T.col(j);
   const Eigen::MatrixXd S = T.transpose() * W;
   Eigen::MatrixXd out(n, n);
-  for (int b = 0; b < n; ++b) {
-    for (int a = b; a < n; ++a) {
-      double v = H(a, b);
-      for (int i = 0; i < k; ++i) {
-        v -= T(a, i) * W(b, i) + W(a, i) * T(b, i);
-        for (int j = 0; j < k; ++j) v += T(a, i) * S(i, j) * T(b, j);
-      }
-      out(a, b) = out(b, a) = v;
-    }
+  if (k == 2) {
+    project_into<2>(H, T.data(), W.data(), S.data(), n, k, out.data());
+  } else {
+    project_into<0>(H, T.data(), W.data(), S.data(), n, k, out.data());
   }
   return out;
 }
