@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
     std::printf("  %s, whole grid%s: %.1f s; ratio to the continuation map (jamming line included): %.1f\n",
                 method.c_str(), every > 1 ? " (per-column time of the subset x columns)" : "", t_brute,
                 t_brute / t_line_cont);
+    if (method == "brute_force_fire") {
+      // Issue 5's target, in the time it leaves the continuation map.
+      std::printf("  50x the FIRE brute force leaves the continuation map %.2f s; its jamming line alone took %.2f s, "
+                  "its columns %.2f s\n",
+                  t_brute / 50.0, t_line, t_cont - t_line);
+    }
   }
   return 0;
 }
