@@ -103,9 +103,6 @@ double gauged_min_eigenvalue(const Eigen::MatrixXd& M, int n_zero) {
 
 namespace {
 
-/// Pi H Pi with Pi = I - T T^T (T: orthonormal columns), as H - T W^T - W T^T + T (T^T W) T^T
-/// with W = H T: matrix-vector products only (two dense n x n products cost more at small n).
-/// H is symmetric; the result is made exactly symmetric.
 /// The loop of projected() for K = T.cols() columns: the operations, in the order, of
 ///   v = H(a, b); for i: { v -= T(a, i) W(b, i) + W(a, i) T(b, i); for j: v += T(a, i) S(i, j) T(b, j); }
 /// on raw column-major storage (K = 2, the translations, is unrolled by the compiler).
@@ -126,6 +123,9 @@ void project_into(const Eigen::MatrixXd& H, const double* t, const double* w, co
   }
 }
 
+/// Pi H Pi with Pi = I - T T^T (T: orthonormal columns), as H - T W^T - W T^T + T (T^T W) T^T
+/// with W = H T: matrix-vector products only (two dense n x n products cost more at small n).
+/// H is symmetric; the result is made exactly symmetric.
 Eigen::MatrixXd projected(const Eigen::MatrixXd& H, const Eigen::MatrixXd& T) {
   const int n = static_cast<int>(H.rows()), k = static_cast<int>(T.cols());
   Eigen::MatrixXd W(n, k);
