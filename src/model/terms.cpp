@@ -6,12 +6,21 @@
 
 namespace phigamma {
 
-std::vector<Eigen::Vector2d> particle_axes(const Packing& p) {
-  std::vector<Eigen::Vector2d> u(p.N());
+namespace {
+
+void fill_axes(const Packing& p, std::vector<Eigen::Vector2d>& u) {
+  u.resize(p.N());
   for (int i = 0; i < p.N(); ++i) {
     const double th = p.theta(i);
     u[i] = {std::cos(th), std::sin(th)};
   }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> particle_axes(const Packing& p) {
+  std::vector<Eigen::Vector2d> u;
+  fill_axes(p, u);
   return u;
 }
 
@@ -54,6 +63,14 @@ void evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, c
 
 namespace {
 
+/// particle_axes(p) into a buffer of this thread: the minimisers and the corrector evaluate terms
+/// at every step, and an allocation per evaluation was a measurable part of their cost.
+const std::vector<Eigen::Vector2d>& axes_buffer(const Packing& p) {
+  thread_local std::vector<Eigen::Vector2d> u;
+  fill_axes(p, u);
+  return u;
+}
+
 /// Calls f(key) for every term key of the pair images whose centres are within reach + skin.
 template <class F>
 void for_each_term_key(const Packing& p, const std::vector<PairImage>& pairs, double skin, F&& f) {
@@ -86,7 +103,7 @@ std::vector<Term> candidate_terms(const Packing& p, const std::vector<PairImage>
                                   bool hessian, double skin) {
   std::vector<Term> out;
   out.reserve(pairs.size() * 4);
-  const auto axes = particle_axes(p);
+  const auto& axes = axes_buffer(p);
   for_each_term_key(p, pairs, skin, [&](const TermKey& k, const Eigen::Vector2d&) {
     out.push_back(evaluate_term(p, axes, k, Projection::automatic, 0, hessian));
   });
@@ -101,7 +118,7 @@ std::vector<Term> active_terms(const Packing& p, const std::vector<PairImage>& p
 
 void active_terms(const Packing& p, const std::vector<PairImage>& pairs, bool hessian, std::vector<Term>& out) {
   out.clear();
-  const auto axes = particle_axes(p);
+  const auto& axes = axes_buffer(p);
   for_each_term_key(p, pairs, 0.0, [&](const TermKey& k, const Eigen::Vector2d& d) {
     if (!is_touching(p, axes, k, d)) return;
     Term t = evaluate_term(p, axes, k, Projection::automatic, 0, hessian);
@@ -118,7 +135,7 @@ std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& n
 
 void frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian, std::vector<Term>& out) {
   out.resize(network.size());
-  const auto axes = particle_axes(p);
+  const auto& axes = axes_buffer(p);
   for (std::size_t k = 0; k < network.size(); ++k) {
     const TermState& s = network[k];
     evaluate_term(p, axes, s.key, s.interior ? Projection::interior : Projection::clamped, s.end, hessian, out[k]);
