@@ -12,10 +12,10 @@ std::vector<PairImage> all_pair_images(const Box& box, const std::vector<Eigen::
   for (int i = 0; i < n; ++i) {
     for (int j = i; j < n; ++j) {
       const Eigen::Vector2d d = centres[j] - centres[i];
-      for (const LatticeShift& t : image_shifts(box, d, reach[i] + reach[j] + skin)) {
-        if (i == j && !(t.m2 > 0 || (t.m2 == 0 && t.m1 > 0))) continue;
+      for_each_image_shift(box, d, reach[i] + reach[j] + skin, [&](const LatticeShift& t) {
+        if (i == j && !(t.m2 > 0 || (t.m2 == 0 && t.m1 > 0))) return;
         out.push_back({i, j, t});
-      }
+      });
     }
   }
   std::sort(out.begin(), out.end());
