@@ -1258,18 +1258,27 @@ PathResult Engine::run(const Packing& start) {
       nxt.tau = target;  // the nominal parameter (phi recomputed from L differs in the last bits)
     }
     // Crossings: valid at cur, invalid at nxt; or a Hermite dip in between (double crossing).
-    std::map<TestKey, const TestFunction*> at_next;
-    for (const TestFunction& f : nxt.tests) at_next[key_of(f)] = &f;
+    // nxt's test functions by key (a sorted vector: a map cost an allocation per test function at
+    // every step); keys are unique, and a repeated one would resolve to its last entry as in a map.
+    std::vector<std::pair<TestKey, const TestFunction*>> at_next;
+    at_next.reserve(nxt.tests.size());
+    for (const TestFunction& f : nxt.tests) at_next.emplace_back(key_of(f), &f);
+    std::stable_sort(at_next.begin(), at_next.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    auto next_of = [&](const TestKey& k) -> const TestFunction* {
+      const auto it = std::upper_bound(at_next.begin(), at_next.end(), k,
+                                       [](const TestKey& x, const auto& e) { return x < e.first; });
+      return it == at_next.begin() || std::prev(it)->first != k ? nullptr : std::prev(it)->second;
+    };
     std::vector<const TestFunction*> crossed;
     bool dip = false;
     for (const TestFunction& f : cur.tests) {
-      const auto it = at_next.find(key_of(f));
-      if (it == at_next.end()) continue;
+      const TestFunction* g = next_of(key_of(f));
+      if (g == nullptr) continue;
       const double eps = crossing_eps(f);
-      if (f.value > -eps && it->second->value < -eps) {
+      if (f.value > -eps && g->value < -eps) {
         crossed.push_back(&f);
-      } else if (f.has_rate && it->second->has_rate &&
-                 hermite_dips(f.value + eps, f.rate, it->second->value + eps, it->second->rate,
+      } else if (f.has_rate && g->has_rate &&
+                 hermite_dips(f.value + eps, f.rate, g->value + eps, g->rate,
                               std::abs(nxt.tau - cur.tau)) &&
                  std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
         dip = true;

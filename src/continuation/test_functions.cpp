@@ -1,9 +1,9 @@
 // Test functions of the continuation engine.
 #include "continuation/test_functions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "mechanics/network_margin.hpp"
 #include "model/affine.hpp"
@@ -35,9 +35,12 @@ TermRates term_rates(const Term& t, const Tangent& tan) {
 std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& fam, const FrozenEvaluation& e,
                                          const Tangent& tan) {
   std::vector<TestFunction> out;
-  std::set<TermKey> in_network;
+  out.reserve(2 * e.terms.size() + 1);
+  // The network's keys, sorted (a set of them cost an allocation per term at every step).
+  std::vector<TermKey> in_network;
+  in_network.reserve(e.terms.size());
   for (const Term& t : e.terms) {
-    in_network.insert(t.key);
+    in_network.push_back(t.key);
     const TermRates r = term_rates(t, tan);
     out.push_back({EventKind::contact_open, t.key, t.sigma - t.g.r, -r.r, true});
     const double lA = p.half_length[t.key.A];
@@ -53,9 +56,10 @@ std::vector<TestFunction> test_functions(const Packing& p, const FrozenNetwork& 
   // Closing contacts: pairs within a skin of touching, so that a pair that comes into contact
   // during a step is already watched at its start (a step moves particles by far less than
   // the skin: max_step 1e-2 in gamma or phi moves them by ~1e-2 L).
+  std::sort(in_network.begin(), in_network.end());
   const auto& rattler = fam.floppy().rattler;
   for (const Term& t : candidate_terms(p, find_pair_images(p, kCloseSkin, PairSearch::automatic), false, kCloseSkin)) {
-    if (in_network.count(t.key) || rattler[t.key.A] || rattler[t.key.B]) continue;
+    if (std::binary_search(in_network.begin(), in_network.end(), t.key) || rattler[t.key.A] || rattler[t.key.B]) continue;
     out.push_back({EventKind::contact_close, t.key, t.g.r - t.sigma, term_rates(t, tan).r, true});
   }
   // The tangent's solve has the smallest non-trivial eigenvalue of the same stability matrix.
