@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "model/energy.hpp"
@@ -73,8 +74,11 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
   const double c = std::max(M.diagonal().cwiseAbs().maxCoeff(), 1e-300);
   // Ms = (M + M^T) / 2 + c Z Z^T, entry by entry in the order Eigen's product kernel sums them
   // (its general product costs more than the sum itself for the few columns of Z).
+  // Ms and the factorisation in buffers of this thread (the corrector solves at every iteration).
+  thread_local Eigen::MatrixXd Ms;
+  thread_local Eigen::LDLT<Eigen::MatrixXd> ldlt;
   const int n = static_cast<int>(M.rows()), k = static_cast<int>(Z.cols());
-  Eigen::MatrixXd Ms(n, n);
+  Ms.resize(n, n);
   const double *m = M.data(), *z = Z.data();
   double* o = Ms.data();
   for (int b = 0; b < n; ++b) {
@@ -89,7 +93,8 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
       o[a + b * n] = 0.5 * (m[a + b * n] + m[b + a * n]) + c * zz;
     }
   }
-  Eigen::MatrixXd x = Ms.ldlt().solve(b - Z * (Z.transpose() * b));
+  ldlt.compute(Ms);
+  Eigen::MatrixXd x = ldlt.solve(b - Z * (Z.transpose() * b));
   return x - Z * (Z.transpose() * x);
 }
 
