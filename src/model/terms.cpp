@@ -6,24 +6,6 @@
 
 namespace phigamma {
 
-namespace {
-
-void fill_axes(const Packing& p, std::vector<Eigen::Vector2d>& u) {
-  u.resize(p.N());
-  for (int i = 0; i < p.N(); ++i) {
-    const double th = p.theta(i);
-    u[i] = {std::cos(th), std::sin(th)};
-  }
-}
-
-}  // namespace
-
-std::vector<Eigen::Vector2d> particle_axes(const Packing& p) {
-  std::vector<Eigen::Vector2d> u;
-  fill_axes(p, u);
-  return u;
-}
-
 Term evaluate_term(const Packing& p, const TermKey& key, Projection mode, int end, bool hessian) {
   const double tA = p.theta(key.A), tB = p.theta(key.B);
   std::vector<Eigen::Vector2d> axes(p.N(), Eigen::Vector2d(1, 0));
@@ -63,11 +45,16 @@ void evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, c
 
 namespace {
 
-/// particle_axes(p) into a buffer of this thread: the minimisers and the corrector evaluate terms
-/// at every step, and an allocation per evaluation was a measurable part of their cost.
+/// u_i = (cos theta_i, sin theta_i) of every particle, in a buffer of this thread: the minimisers
+/// and the corrector evaluate terms at every step, and an allocation per evaluation was a
+/// measurable part of their cost.
 const std::vector<Eigen::Vector2d>& axes_buffer(const Packing& p) {
   thread_local std::vector<Eigen::Vector2d> u;
-  fill_axes(p, u);
+  u.resize(p.N());
+  for (int i = 0; i < p.N(); ++i) {
+    const double th = p.theta(i);
+    u[i] = {std::cos(th), std::sin(th)};
+  }
   return u;
 }
 

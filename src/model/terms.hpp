@@ -66,13 +66,12 @@ std::vector<Term> frozen_terms(const Packing& p, const std::vector<TermState>& n
 void frozen_terms(const Packing& p, const std::vector<TermState>& network, bool hessian, std::vector<Term>& out);
 /// Evaluate one term of p in a given projection mode (automatic, or frozen as in `state`).
 Term evaluate_term(const Packing& p, const TermKey& key, Projection mode, int end, bool hessian);
-/// The same with the unit axes of all particles precomputed (axes[i] = u_i).
+/// The same with the unit axes of all particles precomputed (axes[i] = (cos theta_i, sin theta_i),
+/// (1, 0) for disks).
 Term evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key,
                    Projection mode, int end, bool hessian);
 /// The same into t (its storage is reused).
 void evaluate_term(const Packing& p, const std::vector<Eigen::Vector2d>& axes, const TermKey& key, Projection mode,
                    int end, bool hessian, Term& t);
-/// u_i = (cos theta_i, sin theta_i) for every particle ((1, 0) for disks).
-std::vector<Eigen::Vector2d> particle_axes(const Packing& p);
 
 }  // namespace phigamma
