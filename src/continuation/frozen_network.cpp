@@ -84,12 +84,7 @@ Eigen::MatrixXd gauged_solve(const Eigen::MatrixXd& M, const Eigen::MatrixXd& b,
   for (int b = 0; b < n; ++b) {
     for (int a = 0; a < n; ++a) {
       double zz = 0;
-      if (k == 2) {
-        zz = z[a] * z[b];
-        zz += z[a + n] * z[b + n];
-      } else {
-        for (int i = 0; i < k; ++i) zz += z[a + i * n] * z[b + i * n];
-      }
+      for (int i = 0; i < k; ++i) zz += z[a + i * n] * z[b + i * n];
       o[a + b * n] = 0.5 * (m[a + b * n] + m[b + a * n]) + c * zz;
     }
   }
