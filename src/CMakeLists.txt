@@ -29,6 +29,7 @@ add_library(phigamma_core
   minimize/relax_at_pressure.cpp
   minimize/saddle_step.cpp
   minimize/slides.cpp
+  minimize/trust_region.cpp
   mechanics/rattlers.cpp
   mechanics/state_summary.cpp
   util/sparse_eigen.cpp

@@ -1,0 +1,135 @@
+// Trust-region Newton with the exact solution of the model problem (More and Sorensen's method,
+// by eigen-decomposition: the problems here have at most a few hundred unknowns).
+#include "minimize/trust_region.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+namespace phigamma {
+namespace {
+
+/// Orthonormal basis of the complement of the (orthonormal) columns of gauge in R^n.
+Eigen::MatrixXd complement_basis(const Eigen::MatrixXd& gauge, int n) {
+  if (gauge.cols() == 0) return Eigen::MatrixXd::Identity(n, n);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(gauge);
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  return Q.rightCols(n - gauge.cols());
+}
+
+/// The minimiser of gt.c + sum_i lam_i c_i^2 / 2 over |c| <= radius, in the eigenbasis of the
+/// model Hessian (lam ascending, gt the gradient's components): c_i = -gt_i / (lam_i + mu) with the
+/// smallest mu >= 0 that fits, and lam_i + mu >= tiny. A mode of curvature ~0 that carries
+/// gradient (a nearly flat valley) is followed up to the radius; one without gradient (an exact
+/// zero mode, e.g. a rattler) takes no step unless its curvature is negative.
+Eigen::VectorXd model_step(const Eigen::VectorXd& lam, const Eigen::VectorXd& gt, double radius, double tiny) {
+  const Eigen::Index m = lam.size();
+  auto coefficients = [&](double mu) {
+    Eigen::VectorXd c(m);
+    for (Eigen::Index i = 0; i < m; ++i) c[i] = -gt[i] / (lam[i] + mu);
+    return c;
+  };
+  if (lam[0] > tiny) {  // positive definite: the Newton step, if it fits
+    Eigen::VectorXd c = coefficients(0.0);
+    if (c.norm() <= radius) return c;
+  }
+  const double lo = std::max(0.0, -lam[0]) + tiny;
+  Eigen::VectorXd c = coefficients(lo);
+  if (c.norm() <= radius) {
+    // The hard case: the gradient has (almost) no weight on the lowest mode, so the boundary is
+    // reached along that mode (downhill, if the gradient has a sign there).
+    if (lam[0] < -tiny) {
+      c[0] = 0.0;
+      c[0] = (gt[0] > 0 ? -1.0 : 1.0) * std::sqrt(radius * radius - c.squaredNorm());
+    }
+    return c;
+  }
+  // |c(mu)| decreases with mu; at hi every |c_i| <= |gt_i| radius / |gt|.
+  double a = lo, b = lo + gt.norm() / radius;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = a > 0 ? std::sqrt(a * b) : 0.5 * (a + b);
+    const double norm = coefficients(mid).norm();
+    if (norm > radius) {
+      a = mid;
+    } else {
+      b = mid;
+      if (norm >= 0.99 * radius) break;
+    }
+  }
+  return coefficients(b);
+}
+
+}  // namespace
+
+TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd& x, const Eigen::MatrixXd& gauge,
+                                        const TrustRegionOptions& opt) {
+  TrustRegionResult res;
+  const int n = static_cast<int>(x.size());
+  const Eigen::MatrixXd B = complement_basis(gauge, n);
+  DenseEvaluation e, trial;
+  f(x, e);
+  res.value = e.value;
+  if (!std::isfinite(e.value)) {
+    res.message = "the start is inadmissible";
+    return res;
+  }
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  double radius = opt.initial_radius;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  for (res.iterations = 0; res.iterations < opt.max_iterations; ++res.iterations) {
+    const Eigen::MatrixXd Hr = B.transpose() * e.hessian * B;
+    const Eigen::VectorXd gr = B.transpose() * e.gradient;
+    es.compute(Hr);
+    const Eigen::VectorXd& lam = es.eigenvalues();
+    const double lmax = std::max(lam.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+    res.max_gradient = e.gradient.cwiseAbs().maxCoeff();
+    res.min_eigenvalue = lam[0];
+    if (res.max_gradient < opt.gradient_tol && lam[0] >= -opt.negative_tol * lmax) {
+      res.converged = true;
+      return res;
+    }
+    const Eigen::VectorXd c = model_step(lam, es.eigenvectors().transpose() * gr, radius, opt.negative_tol * lmax);
+    const Eigen::VectorXd pr = es.eigenvectors() * c;
+    const double predicted = -(gr.dot(pr) + 0.5 * pr.dot(Hr * pr));
+    const double step = pr.norm();
+    const Eigen::VectorXd xt = x + B * pr;
+    f(xt, trial);
+    bool accept = false;
+    double rho = 0;
+    if (std::isfinite(trial.value)) {
+      const double actual = e.value - trial.value;
+      const double noise = 64 * eps * std::max(std::abs(e.value), std::abs(trial.value));
+      if (predicted > noise) {
+        rho = actual / predicted;
+        accept = rho >= 0.1;
+      } else {  // the model's gain is round-off: judge by the gradient, as Newton would
+        accept = actual >= -noise && trial.gradient.cwiseAbs().maxCoeff() < res.max_gradient;
+        rho = accept ? 0.5 : 0.0;
+      }
+    }
+    if (!accept || rho < 0.25) {
+      radius = 0.25 * step;
+    } else if (rho > 0.75 && step > 0.99 * radius) {
+      radius = std::min(2 * radius, opt.max_radius);
+    }
+    if (accept) {
+      x = xt;
+      std::swap(e, trial);
+      res.value = e.value;
+    }
+    if (!(radius > 1e-3 * eps * (1 + x.norm()))) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "the trust region collapsed (max |gradient| %.1e)", res.max_gradient);
+      res.message = buf;
+      return res;
+    }
+  }
+  res.message = "no convergence within " + std::to_string(opt.max_iterations) + " trust-region iterations";
+  return res;
+}
+
+}  // namespace phigamma

@@ -1,0 +1,101 @@
+// Tests of src/minimize/trust_region.cpp on functions whose minima are known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "minimize/trust_region.hpp"
+
+namespace phigamma {
+namespace {
+
+Eigen::MatrixXd no_gauge(int n) { return Eigen::MatrixXd(n, 0); }
+
+// f = -x^2/2 + x^4/4 + y^2: a saddle at the origin, minima at (+-1, 0). From (0, 0.5) the
+// gradient has no x component, so only the negative curvature can take the iterate off the line
+// x = 0 (the hard case of the model problem).
+TEST(TrustRegion, LeavesASaddleAlongItsNegativeCurvature) {
+  const DenseObjective f = [](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    const double x = v[0], y = v[1];
+    e.value = -0.5 * x * x + 0.25 * x * x * x * x + y * y;
+    e.gradient = Eigen::Vector2d(-x + x * x * x, 2 * y);
+    e.hessian = Eigen::Matrix2d{{-1 + 3 * x * x, 0}, {0, 2}};
+  };
+  Eigen::VectorXd v = Eigen::Vector2d(0.0, 0.5);
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(2));
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(std::abs(v[0]), 1.0, 1e-12);
+  EXPECT_NEAR(v[1], 0.0, 1e-12);
+  EXPECT_NEAR(r.value, -0.25, 1e-15);
+  EXPECT_NEAR(r.min_eigenvalue, 2.0, 1e-9);
+}
+
+TEST(TrustRegion, MinimisesTheRosenbrockFunction) {
+  const DenseObjective f = [](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    const double x = v[0], y = v[1];
+    e.value = (1 - x) * (1 - x) + 100 * (y - x * x) * (y - x * x);
+    e.gradient = Eigen::Vector2d(-2 * (1 - x) - 400 * x * (y - x * x), 200 * (y - x * x));
+    e.hessian = Eigen::Matrix2d{{2 - 400 * (y - 3 * x * x), -400 * x}, {-400 * x, 200}};
+  };
+  Eigen::VectorXd v = Eigen::Vector2d(-1.2, 1.0);
+  TrustRegionOptions o;
+  o.initial_radius = 0.1;
+  o.max_radius = 1.0;
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(2), o);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(v[0], 1.0, 1e-10);
+  EXPECT_NEAR(v[1], 1.0, 1e-10);
+  EXPECT_LT(r.iterations, 200);
+}
+
+// f = (x0 - x1 - 1)^2 + x2^2 is flat along (1, 1, 0): with that direction as gauge the iterate
+// never moves along it.
+TEST(TrustRegion, DoesNotMoveAlongTheGaugeModes) {
+  const DenseObjective f = [](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    const double d = v[0] - v[1] - 1;
+    e.value = d * d + v[2] * v[2];
+    e.gradient = Eigen::Vector3d(2 * d, -2 * d, 2 * v[2]);
+    e.hessian = Eigen::Matrix3d{{2, -2, 0}, {-2, 2, 0}, {0, 0, 2}};
+  };
+  Eigen::MatrixXd gauge = Eigen::Vector3d(1, 1, 0) / std::sqrt(2.0);
+  Eigen::VectorXd v = Eigen::Vector3d(0.3, 0.2, -0.4);
+  const TrustRegionResult r = trust_region_minimize(f, v, gauge);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(v[0] + v[1], 0.5, 1e-15);
+  EXPECT_NEAR(v[0] - v[1], 1.0, 1e-14);
+  EXPECT_NEAR(v[2], 0.0, 1e-14);
+}
+
+// f = (x - 2)^2 is inadmissible (+inf) beyond x = 1: no step lands there, and the iterate stops at
+// the wall without claiming convergence.
+TEST(TrustRegion, NeverAcceptsAnInadmissiblePoint) {
+  int beyond = 0;
+  const DenseObjective f = [&](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    e.gradient = Eigen::VectorXd::Constant(1, 2 * (v[0] - 2));
+    e.hessian = Eigen::MatrixXd::Constant(1, 1, 2.0);
+    e.value = v[0] > 1 ? std::numeric_limits<double>::infinity() : (v[0] - 2) * (v[0] - 2);
+    beyond += v[0] > 1;
+  };
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(1);
+  TrustRegionOptions o;
+  o.initial_radius = 0.3;
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(1), o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_LE(v[0], 1.0);
+  EXPECT_GT(v[0], 0.99);
+  EXPECT_GT(beyond, 0) << "the test is about steps that reach the inadmissible region";
+}
+
+TEST(TrustRegion, ReportsAnInadmissibleStart) {
+  const DenseObjective f = [](const Eigen::VectorXd&, DenseEvaluation& e) {
+    e.value = std::numeric_limits<double>::infinity();
+  };
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(2);
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(2));
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.message, "the start is inadmissible");
+}
+
+}  // namespace
+}  // namespace phigamma
