@@ -1,6 +1,10 @@
 // Packing objectives for the minimisers.
 #include "minimize/packing_objective.hpp"
 
+#include <cmath>
+#include <limits>
+
+#include "model/crossings.hpp"
 #include "model/energy.hpp"
 #include "model/terms.hpp"
 
@@ -26,6 +30,30 @@ HessianObjective hessian_objective(const Packing& p, NeighbourList& nl) {
     e.hessian = hessian_sparse(terms, work.n_dof());
     return e;
   };
+}
+
+DenseObjective dense_objective(const Packing& p, NeighbourList& nl) {
+  return [work = p, &nl](const Eigen::VectorXd& q, DenseEvaluation& e) mutable {
+    work.q = q;
+    if (has_crossed_segments(work)) {
+      e.value = std::numeric_limits<double>::infinity();
+      return;
+    }
+    const auto terms = active_terms(work, nl.pairs(work), true);
+    e.value = energy(terms);
+    e.gradient = gradient(terms, work.n_dof());
+    e.hessian = hessian_dense(terms, work.n_dof());
+  };
+}
+
+Eigen::MatrixXd translation_gauge(const Packing& p, int rows) {
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(rows, 2);
+  const double c = 1.0 / std::sqrt(static_cast<double>(p.N()));
+  for (int i = 0; i < p.N(); ++i) {
+    T(p.dof_x(i), 0) = c;
+    T(p.dof_y(i), 1) = c;
+  }
+  return T;
 }
 
 Eigen::VectorXd inverse_masses(const Packing& p) {

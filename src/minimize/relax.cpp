@@ -8,6 +8,7 @@
 #include "minimize/packing_objective.hpp"
 #include "minimize/saddle_step.hpp"
 #include "minimize/slides.hpp"
+#include "minimize/trust_region.hpp"
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
 #include "model/terms.hpp"
@@ -132,6 +133,27 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
   res.jammed = fr.energy >= e_unjammed;
   res.converged = fr.converged;
   if (fr.converged) res.message.clear();
+  return res;
+}
+
+RelaxResult relax_trust_region(Packing& p, const RelaxOptions& opt) {
+  RelaxResult res;
+  if (p.n_dof() > kTrustRegionDofLimit) {
+    res.message = "too many degrees of freedom for the trust-region relaxation";
+    return res;
+  }
+  NeighbourList nl;
+  TrustRegionOptions to;
+  to.gradient_tol = opt.newton.force_tol;
+  Eigen::VectorXd q = p.q;
+  const TrustRegionResult tr = trust_region_minimize(dense_objective(p, nl), q, translation_gauge(p, p.n_dof()), to);
+  p.q = q;
+  res.converged = tr.converged;
+  res.newton_iterations = tr.iterations;
+  res.max_force = tr.max_gradient;
+  res.energy = tr.value;
+  res.jammed = tr.value >= opt.unjammed_energy_per_particle * p.N();
+  if (!tr.converged) res.message = "trust region: " + tr.message;
   return res;
 }
 

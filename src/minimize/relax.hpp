@@ -40,4 +40,15 @@ struct RelaxResult {
 /// Relax p in place at its box. Never throws on non-convergence: see the result.
 RelaxResult relax(Packing& p, const RelaxOptions& opt = {});
 
+/// Degrees of freedom up to which the trust-region relaxations work (dense Hessians).
+inline constexpr int kTrustRegionDofLimit = 400;
+
+/// The same minimisation by trust-region Newton (src/minimize/trust_region.hpp, dense exact
+/// Hessian), for states where FIRE crawls for millions of steps past a saddle or along a nearly
+/// flat valley: it follows the negative curvature and converges in tens to thousands of cheap
+/// iterations. Converged: max |dU/dq| < opt.newton.force_tol with no negative curvature. Not the
+/// paper's dynamics, so it may end in another minimum than FIRE would; the continuation engine
+/// uses it only where FIRE has failed. Updates p.
+RelaxResult relax_trust_region(Packing& p, const RelaxOptions& opt = {});
+
 }  // namespace phigamma

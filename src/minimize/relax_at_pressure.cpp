@@ -2,6 +2,8 @@
 #include "minimize/relax_at_pressure.hpp"
 
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -9,7 +11,9 @@
 #include "minimize/fire.hpp"
 #include "minimize/packing_objective.hpp"
 #include "minimize/saddle_step.hpp"
+#include "minimize/trust_region.hpp"
 #include "model/affine.hpp"
+#include "model/crossings.hpp"
 #include "model/energy.hpp"
 #include "model/neighbour_list.hpp"
 #include "model/terms.hpp"
@@ -20,20 +24,88 @@ namespace phigamma {
 
 namespace {
 
-/// The direction of most negative curvature of the enthalpy Hessian in (x, s),
+/// The enthalpy H = U + P_t A of a packing in the coordinates x = (q in units of the reference
+/// box, s = ln(L / L_ref)): positions scale with the box, angles do not.
+class Enthalpy {
+ public:
+  Enthalpy(const Packing& ref, double P_t) : m_ref(ref), m_work(ref), m_P(P_t), m_n(ref.n_dof()) {}
+
+  /// x of the reference packing.
+  Eigen::VectorXd start() const {
+    Eigen::VectorXd x(m_n + 1);
+    x.head(m_n) = m_ref.q;
+    x[m_n] = 0.0;
+    return x;
+  }
+  /// The packing at x (kept until the next call).
+  const Packing& place(const Eigen::VectorXd& x) {
+    const double lam = std::exp(x[m_n]);
+    m_lam = lam;
+    m_work.q = x.head(m_n);
+    for (int i = 0; i < m_work.N(); ++i) {
+      m_work.q[m_work.dof_x(i)] *= lam;
+      m_work.q[m_work.dof_y(i)] *= lam;
+    }
+    m_work.box.L = m_ref.box.L * lam;
+    return m_work;
+  }
+  /// H and its gradient in x at x (places the packing there).
+  double value(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    place(x);
+    const double lam = std::exp(x[m_n]);
+    active_terms(m_work, m_nl.pairs(m_work), false, m_terms);
+    gradient(m_terms, m_n, m_gq);
+    g.resize(m_n + 1);
+    g.head(m_n) = m_gq;
+    for (int i = 0; i < m_work.N(); ++i) {
+      g[m_work.dof_x(i)] *= lam;
+      g[m_work.dof_y(i)] *= lam;
+    }
+    // dH/ds = dU/dln lambda (affine) + 2 P_t A = sum V' n.d + 2 P_t A.
+    double dU = 0;
+    for (const Term& t : m_terms) dU += t.dV * t.g.n.dot(t.d);
+    g[m_n] = dU + 2.0 * m_P * m_work.box.area();
+    return energy(m_terms) + m_P * m_work.box.area();
+  }
+  /// dq/dx at the placed packing.
+  Eigen::VectorXd scale() const {
+    Eigen::VectorXd sc = Eigen::VectorXd::Ones(m_n);
+    for (int i = 0; i < m_work.N(); ++i) sc[m_work.dof_x(i)] = sc[m_work.dof_y(i)] = m_lam;
+    return sc;
+  }
+  int n() const { return m_n; }
+
+ private:
+  Packing m_ref, m_work;
+  double m_P;
+  int m_n;
+  double m_lam = 1.0;  // L / L_ref of the placed packing
+  NeighbourList m_nl;
+  std::vector<Term> m_terms;  // storage kept between the calls
+  Eigen::VectorXd m_gq;
+};
+
+/// The Hessian of the enthalpy in (x, s),
 ///   K = [[S H S, S Xi_lambda], [.., U_lambda lambda + 4 P_t A]],  S = diag(dq/dx),
-/// or an empty vector if K has no eigenvalue below -1e-14 lambda_max. Large N: sparse, and the
-/// negative direction nearest zero instead of the most negative one.
+/// from terms carrying Hessians (dense).
+Eigen::MatrixXd dense_enthalpy_hessian(const std::vector<Term>& terms, int n, const Eigen::VectorXd& scale,
+                                       const AffineDerivatives& ad, double four_PA) {
+  const Eigen::MatrixXd H = hessian_dense(terms, n);
+  Eigen::MatrixXd K(n + 1, n + 1);
+  K.topLeftCorner(n, n) = scale.asDiagonal() * H * scale.asDiagonal();
+  K.topRightCorner(n, 1) = scale.cwiseProduct(ad.Xi[1]);
+  K.bottomLeftCorner(1, n) = K.topRightCorner(n, 1).transpose();
+  K(n, n) = ad.d2U(1, 1) + four_PA;
+  return K;
+}
+
+/// The direction of most negative curvature of the enthalpy Hessian K in (x, s), or an empty
+/// vector if K has no eigenvalue below -1e-14 lambda_max. Large N: sparse, and the negative
+/// direction nearest zero instead of the most negative one.
 Eigen::VectorXd enthalpy_negative_direction(const std::vector<Term>& terms, int n, const Eigen::VectorXd& scale,
                                             const AffineDerivatives& ad, double four_PA) {
   if (!use_sparse(LinearAlgebra::automatic, n + 1)) {
-    const Eigen::MatrixXd H = hessian_dense(terms, n);
-    Eigen::MatrixXd K(n + 1, n + 1);
-    K.topLeftCorner(n, n) = scale.asDiagonal() * H * scale.asDiagonal();
-    K.topRightCorner(n, 1) = scale.cwiseProduct(ad.Xi[1]);
-    K.bottomLeftCorner(1, n) = K.topRightCorner(n, 1).transpose();
-    K(n, n) = ad.d2U(1, 1) + four_PA;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(dense_enthalpy_hessian(terms, n, scale, ad, four_PA));
     const double lmax = es.eigenvalues().cwiseAbs().maxCoeff();
     if (es.eigenvalues()[0] >= -1e-14 * lmax) return {};
     return es.eigenvectors().col(0);
@@ -64,43 +136,12 @@ Eigen::VectorXd enthalpy_negative_direction(const std::vector<Term>& terms, int 
 RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
   if (!(P_t > 0)) throw std::invalid_argument("target pressure must be positive");
   RelaxResult res;
-  const Packing ref = p;  // x = (q in units of the reference box, s = ln(L / L_ref))
-  const int n = p.n_dof();
-  NeighbourList nl;
-  Packing work = p;
-  auto place = [&](const Eigen::VectorXd& x) {
-    const double lam = std::exp(x[n]);
-    work.q = x.head(n);
-    for (int i = 0; i < work.N(); ++i) {
-      work.q[work.dof_x(i)] *= lam;
-      work.q[work.dof_y(i)] *= lam;
-    }
-    work.box.L = ref.box.L * lam;
-  };
-  std::vector<Term> fire_terms;  // storage kept between the calls of FIRE
-  Eigen::VectorXd gq;
-  GradientObjective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    place(x);
-    const double lam = std::exp(x[n]);
-    active_terms(work, nl.pairs(work), false, fire_terms);
-    gradient(fire_terms, n, gq);
-    g.resize(n + 1);
-    g.head(n) = gq;
-    for (int i = 0; i < work.N(); ++i) {
-      g[work.dof_x(i)] *= lam;
-      g[work.dof_y(i)] *= lam;
-    }
-    // dH/ds = dU/dln lambda (affine) + 2 P_t A = sum V' n.d + 2 P_t A.
-    double dU = 0;
-    for (const Term& t : fire_terms) dU += t.dV * t.g.n.dot(t.d);
-    g[n] = dU + 2.0 * P_t * work.box.area();
-    return energy(fire_terms) + P_t * work.box.area();
-  };
-  Eigen::VectorXd x(n + 1);
-  x.head(n) = ref.q;
-  x[n] = 0.0;
+  Enthalpy h(p, P_t);
+  const int n = h.n();
+  GradientObjective f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) { return h.value(x, g); };
+  Eigen::VectorXd x = h.start();
   Eigen::VectorXd inv_m(n + 1);
-  inv_m.head(n) = inverse_masses(ref);
+  inv_m.head(n) = inverse_masses(p);
   // The box mode has stiffness ~ sum over contacts of (n.d)^2 / sigma^2 ~ 2N: unit frequency.
   inv_m[n] = 1.0 / (2.0 * p.N());
   FireOptions fo = opt.fire;
@@ -120,31 +161,63 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
     // Hessian in (x, s) and step along its most negative direction if there is one (by the
     // enthalpy, else past the pair that blocks it: N = 6 disks, P_t = 1e-7, a disk pressed
     // between two collinear contacts and blocked within 9e-8 by a third).
-    place(x);
-    const double lam = std::exp(x[n]);
+    const Packing& work = h.place(x);
     const auto terms = active_terms(work, find_pair_images(work, 0.0, PairSearch::automatic), true);
     if (terms.empty()) break;
     const AffineDerivatives ad = affine_derivatives(terms, n);
-    Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);  // dq/dx: positions scale with the box
-    for (int i = 0; i < work.N(); ++i) scale[work.dof_x(i)] = scale[work.dof_y(i)] = lam;
-    const Eigen::VectorXd v = enthalpy_negative_direction(terms, n, scale, ad, 4.0 * P_t * work.box.area());
+    const Eigen::VectorXd v = enthalpy_negative_direction(terms, n, h.scale(), ad, 4.0 * P_t * work.box.area());
     if (v.size() == 0) break;
     Eigen::VectorXd g;
     const double a = saddle_step([&](double a) { return f(x + a * v, g); },
-                                 [&](double a) {
-                                   place(x + a * v);
-                                   return work;
-                                 });
+                                 [&](double a) { return h.place(x + a * v); });
     if (std::isnan(a)) break;
     x += a * v;
   }
-  place(x);
-  p = work;
+  p = h.place(x);
   res.converged = fr.converged;
   res.max_force = fr.max_force;
   res.energy = energy(active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false));
   res.jammed = res.energy >= opt.unjammed_energy_per_particle * p.N();
   if (!fr.converged) res.message = "FIRE at fixed pressure did not converge";
+  return res;
+}
+
+DenseObjective enthalpy_objective(const Packing& ref, double P_t) {
+  auto h = std::make_shared<Enthalpy>(ref, P_t);
+  return [h, P_t](const Eigen::VectorXd& x, DenseEvaluation& out) {
+    out.value = h->value(x, out.gradient);
+    const Packing& work = h->place(x);
+    if (has_crossed_segments(work)) {
+      out.value = std::numeric_limits<double>::infinity();
+      return;
+    }
+    const int n = h->n();
+    const auto terms = active_terms(work, find_pair_images(work, 0.0, PairSearch::automatic), true);
+    out.hessian = dense_enthalpy_hessian(terms, n, h->scale(), affine_derivatives(terms, n), 4.0 * P_t * work.box.area());
+  };
+}
+
+RelaxResult relax_at_pressure_trust_region(Packing& p, double P_t, const RelaxOptions& opt) {
+  if (!(P_t > 0)) throw std::invalid_argument("target pressure must be positive");
+  RelaxResult res;
+  if (p.n_dof() + 1 > kTrustRegionDofLimit) {
+    res.message = "too many degrees of freedom for the trust-region relaxation";
+    return res;
+  }
+  const DenseObjective f = enthalpy_objective(p, P_t);
+  const int n = p.n_dof();
+  TrustRegionOptions to;
+  to.gradient_tol = std::max(opt.fire.force_tol, 1e-7 * P_t);  // FIRE's tolerance in relax_at_pressure
+  Enthalpy h(p, P_t);
+  Eigen::VectorXd x = h.start();
+  const TrustRegionResult tr = trust_region_minimize(f, x, translation_gauge(p, n + 1), to);
+  p = h.place(x);
+  res.converged = tr.converged;
+  res.newton_iterations = tr.iterations;
+  res.max_force = tr.max_gradient;
+  res.energy = energy(active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false));
+  res.jammed = res.energy >= opt.unjammed_energy_per_particle * p.N();
+  if (!tr.converged) res.message = "trust region at fixed pressure: " + tr.message;
   return res;
 }
 
