@@ -836,14 +836,27 @@ bool Engine::relax_after_jump(Packing& past) {
     int method;
   };
   std::optional<Saddle> saddle;
+  // Where FIRE stopped if it failed: on the enthalpy (pressure paths), else with the slides.
+  std::optional<Packing> fire_end;
+  const int fire_end_method = m_opt.kind == PathKind::pressure ? 0 : 1;
   for (int method = 0; method < 2; ++method) {
     past = start;
     const Settled s = settle_after_jump(past, method);
     if (s == Settled::stable) return true;
     if (s == Settled::unjammed) return false;
     if (s == Settled::saddle && !saddle) saddle = Saddle{past, *m_fam, method};
+    if (s == Settled::failed && method == fire_end_method) fire_end = past;
   }
-  if (!saddle) return false;
+  if (!saddle) {
+    // Neither relaxation finished (FIRE crawled for millions of steps on both): trust-region
+    // Newton (on the enthalpy for pressure paths) from where FIRE stopped, and off its saddle as
+    // below if it ends on one. Only paths that used to stop here change.
+    if (!fire_end) return false;
+    past = *fire_end;
+    const Settled s = settle_after_jump(past, 2);
+    if (s != Settled::saddle) return s == Settled::stable;
+    saddle = Saddle{past, *m_fam, 2};
+  }
   past = saddle->state;
   set_family(saddle->family);
   return step_off_saddle(past) && settle_after_jump(past, saddle->method) == Settled::stable;
@@ -853,6 +866,9 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
   RelaxResult rr;
   if (m_opt.kind == PathKind::pressure && method == 0) {
     rr = relax_at_pressure(past, m_opt.P_target, m_opt.relax);
+  } else if (method == 2) {
+    rr = m_opt.kind == PathKind::pressure ? relax_at_pressure_trust_region(past, m_opt.P_target, m_opt.relax)
+                                          : relax_trust_region(past, m_opt.relax);
   } else {
     RelaxOptions ro = m_opt.relax;
     if (m_opt.kind != PathKind::pressure && method == 1) ro.soft_mode_slides = true;
@@ -867,8 +883,10 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
   }
   m_res.message = rr.message;
   // FIRE at fixed pressure may not reach its tolerance when the new state has collective zero
-  // modes (a mechanism it keeps sliding along); the Newton corrector below is the judge.
-  const bool usable = rr.converged || (method == 0 && std::isfinite(rr.max_force) && rr.max_force < 1e-9);
+  // modes (a mechanism it keeps sliding along), nor the trust region next to a contact that
+  // barely closes (its steps stall at max |dH/dx| ~1e-14 against a tolerance of 1e-14 at P_t =
+  // 1e-7); the Newton corrector below is the judge.
+  const bool usable = rr.converged || (method != 1 && std::isfinite(rr.max_force) && rr.max_force < 1e-9);
   if (!usable) return Settled::failed;
   if (!rr.jammed) {
     m_res.message = "the packing unjammed in a jump change";

@@ -324,6 +324,35 @@ TEST(Engine, AJumpIntoANearlyFlatValleyFindsAStableFamily) {
   EXPECT_NEAR(r.events.front().phi, 0.8857518, 1e-6);
 }
 
+// N = 6, R = 2 map of seed 12 (41 x 101 grid): the jamming-line state at gamma = 0.75. Sheared at
+// P0 = 1e-7, the line meets a point change at gamma = 0.764097 and then an instability at
+// 0.765128. Both relaxations of that jump crawled for their 2.4e6 (enthalpy) and 2e6 (fixed box)
+// FIRE iterations, towards a state with 16 contacts, one short of isostatic, and a curvature of
+// -1.3e-10 at the fixed box; the corrector could not hold its family, and the jamming line ended
+// there (so did the identical line of seed 20). Trust-region Newton on the enthalpy, from where
+// FIRE stopped, takes it to a stable family in ~3900 iterations.
+Packing fixed_pressure_crawl_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.119a48bbb6c7dp+2, 0x1.8000000000000p-1,
+      {0x1.95187caefe9b1p+1, 0x1.f5acff1221e65p+0, 0x1.4ab22c8f0acc4p-2, 0x1.726294ef38e1ap+1, 0x1.a3fd977236bdep-1,
+       -0x1.710989ec028ddp+1, 0x1.69242c59534b2p+2, 0x1.c53966960c5cap+1, -0x1.0008771a6f008p+1, 0x1.1723ad89f7508p+2,
+       0x1.ecf6bf462f71ep+1, -0x1.c39347813e0f5p+0, 0x1.49752e42b3fd0p+2, 0x1.9eddfd4942e2fp+0, -0x1.56807bcc51358p+1,
+       0x1.5c69cb454285cp+1, 0x1.ced1d0804e563p+1, 0x1.242e77c344115p+0});
+}
+
+TEST(Engine, AJumpThatFireDoesNotFinishAtFixedPressureFindsAStableFamily) {
+  test::EventStats st;
+  const PathResult r = checked_path(fixed_pressure_crawl_state(), PathKind::pressure, 1e-7, 0.77, "fixed_pressure_crawl",
+                                    test::check_balance | test::check_location | test::check_classification, st);
+  ASSERT_TRUE(r.completed) << r.message;
+  st.print("fixed_pressure_crawl");
+  const auto it = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+  ASSERT_NE(it, r.events.end()) << "the test is about the jump change at gamma = 0.765128";
+  EXPECT_EQ(it->kind, EventKind::instability);
+  EXPECT_NEAR(it->gamma, 0.765128, 1e-6);
+  EXPECT_LT(it->dU, 0.0);
+}
+
 // N = 6 disk map (seed 1), column gamma = 0.1925: the jamming-line state. Compressed at fixed gamma,
 // a rattler is caged near phi = 0.858764 and joins the network with three contacts. With short
 // steps the bisection used to stop first where the rattler presses on its cage but is still a
