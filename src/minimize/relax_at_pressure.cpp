@@ -52,7 +52,7 @@ class Enthalpy {
   /// H and its gradient in x at x (places the packing there).
   double value(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     place(x);
-    const double lam = std::exp(x[m_n]);
+    const double lam = m_lam;
     active_terms(m_work, m_nl.pairs(m_work), false, m_terms);
     gradient(m_terms, m_n, m_gq);
     g.resize(m_n + 1);
@@ -73,6 +73,7 @@ class Enthalpy {
     for (int i = 0; i < m_work.N(); ++i) sc[m_work.dof_x(i)] = sc[m_work.dof_y(i)] = m_lam;
     return sc;
   }
+  const Packing& placed() const { return m_work; }
   int n() const { return m_n; }
 
  private:
@@ -186,7 +187,7 @@ DenseObjective enthalpy_objective(const Packing& ref, double P_t) {
   auto h = std::make_shared<Enthalpy>(ref, P_t);
   return [h, P_t](const Eigen::VectorXd& x, DenseEvaluation& out) {
     out.value = h->value(x, out.gradient);
-    const Packing& work = h->place(x);
+    const Packing& work = h->placed();
     if (has_crossed_segments(work)) {
       out.value = std::numeric_limits<double>::infinity();
       return;
