@@ -113,5 +113,37 @@ TEST(Relax, RandomCirculoLineStatesConvergeOrReportCrossedCores) {
   EXPECT_EQ(failed_uncrossed, 0);
 }
 
+// The trust-region relaxation at the fixed box against FIRE + Newton, from a jammed packing sheared
+// by 1e-3: the same minimum (positions up to the translation, which neither fixes).
+class TrustRegionAtFixedBox : public ::testing::TestWithParam<double> {};
+
+TEST_P(TrustRegionAtFixedBox, AgreesWithFireAndNewton) {
+  const CompressionResult& j = test::jammed(6, GetParam(), 1e-3, 1);
+  ASSERT_TRUE(j.converged) << j.message;
+  Packing start = j.packing;
+  apply_shear(start, 1e-3);
+  Packing by_fire = start, by_tr = start;
+  const RelaxResult rf = relax(by_fire);
+  const RelaxResult rt = relax_trust_region(by_tr);
+  ASSERT_TRUE(rf.converged) << rf.message;
+  ASSERT_TRUE(rt.converged) << rt.message;
+  Eigen::VectorXd dq = by_tr.q - by_fire.q;
+  const Eigen::Vector2d shift = by_tr.centre(0) - by_fire.centre(0);
+  for (int i = 0; i < by_tr.N(); ++i) {
+    dq[by_tr.dof_x(i)] -= shift.x();
+    dq[by_tr.dof_y(i)] -= shift.y();
+  }
+  std::printf("[ measured ] R = %g: trust region %d iterations, max |dq| %.1e, U %.6e vs %.6e\n", GetParam(),
+              rt.newton_iterations, dq.cwiseAbs().maxCoeff(), rt.energy, rf.energy);
+  EXPECT_LT(test::max_residual(by_tr), 1e-14);
+  EXPECT_LT(dq.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(rt.energy, rf.energy, 1e-9 * rf.energy);
+  EXPECT_LT(rt.newton_iterations, 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(N6, TrustRegionAtFixedBox, ::testing::Values(1.0, 2.0), [](const auto& info) {
+  return info.param == 1.0 ? std::string("disks") : std::string("R2");
+});
+
 }  // namespace
 }  // namespace phigamma
