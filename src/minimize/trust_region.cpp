@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -43,8 +44,8 @@ Eigen::VectorXd model_step(const Eigen::VectorXd& lam, const Eigen::VectorXd& gt
     // The hard case: the gradient has (almost) no weight on the lowest mode, so the boundary is
     // reached along that mode (downhill, if the gradient has a sign there).
     if (lam[0] < -tiny) {
-      c[0] = 0.0;
-      c[0] = (gt[0] > 0 ? -1.0 : 1.0) * std::sqrt(radius * radius - c.squaredNorm());
+      const double rest = c.tail(m - 1).squaredNorm();
+      c[0] = (gt[0] > 0 ? -1.0 : 1.0) * std::sqrt(radius * radius - rest);
     }
     return c;
   }
@@ -80,7 +81,8 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
   constexpr double eps = std::numeric_limits<double>::epsilon();
   double radius = opt.initial_radius;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
-  for (res.iterations = 0; res.iterations < opt.max_iterations; ++res.iterations) {
+  // Every exit is at the top, so that the result's gradient and curvature are those of the x returned.
+  for (res.iterations = 0;; ++res.iterations) {
     const Eigen::MatrixXd Hr = B.transpose() * e.hessian * B;
     const Eigen::VectorXd gr = B.transpose() * e.gradient;
     es.compute(Hr);
@@ -90,6 +92,16 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
     res.min_eigenvalue = lam[0];
     if (res.max_gradient < opt.gradient_tol && lam[0] >= -opt.negative_tol * lmax) {
       res.converged = true;
+      return res;
+    }
+    if (!(radius > 1e-3 * eps * (1 + x.norm()))) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "the trust region collapsed (max |gradient| %.1e)", res.max_gradient);
+      res.message = buf;
+      return res;
+    }
+    if (res.iterations == opt.max_iterations) {
+      res.message = "no convergence within " + std::to_string(opt.max_iterations) + " trust-region iterations";
       return res;
     }
     const Eigen::VectorXd c = model_step(lam, es.eigenvectors().transpose() * gr, radius, opt.negative_tol * lmax);
@@ -121,15 +133,7 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
       std::swap(e, trial);
       res.value = e.value;
     }
-    if (!(radius > 1e-3 * eps * (1 + x.norm()))) {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "the trust region collapsed (max |gradient| %.1e)", res.max_gradient);
-      res.message = buf;
-      return res;
-    }
   }
-  res.message = "no convergence within " + std::to_string(opt.max_iterations) + " trust-region iterations";
-  return res;
 }
 
 }  // namespace phigamma

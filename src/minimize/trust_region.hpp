@@ -33,8 +33,8 @@ struct TrustRegionResult {
   bool converged = false;
   int iterations = 0;
   double value = 0;
-  double max_gradient = 0;
-  double min_eigenvalue = 0;  ///< smallest Hessian eigenvalue off the gauge modes, at the end
+  double max_gradient = 0;     ///< at the x returned
+  double min_eigenvalue = 0;   ///< smallest Hessian eigenvalue off the gauge modes, at the x returned
   std::string message;        ///< why it stopped, when not converged
 };
 
