@@ -49,11 +49,12 @@ class Enthalpy {
     m_work.box.L = m_ref.box.L * lam;
     return m_work;
   }
-  /// H and its gradient in x at x (places the packing there).
-  double value(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+  /// H and its gradient in x at x (places the packing there); with_hessians keeps the terms'
+  /// Hessians for dense_enthalpy_hessian(terms(), ...).
+  double value(const Eigen::VectorXd& x, Eigen::VectorXd& g, bool with_hessians = false) {
     place(x);
     const double lam = m_lam;
-    active_terms(m_work, m_nl.pairs(m_work), false, m_terms);
+    active_terms(m_work, m_nl.pairs(m_work), with_hessians, m_terms);
     gradient(m_terms, m_n, m_gq);
     g.resize(m_n + 1);
     g.head(m_n) = m_gq;
@@ -74,6 +75,8 @@ class Enthalpy {
     return sc;
   }
   const Packing& placed() const { return m_work; }
+  /// The active terms of the last value().
+  const std::vector<Term>& terms() const { return m_terms; }
   int n() const { return m_n; }
 
  private:
@@ -186,14 +189,14 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
 DenseObjective enthalpy_objective(const Packing& ref, double P_t) {
   auto h = std::make_shared<Enthalpy>(ref, P_t);
   return [h, P_t](const Eigen::VectorXd& x, DenseEvaluation& out) {
-    out.value = h->value(x, out.gradient);
+    out.value = h->value(x, out.gradient, true);
     const Packing& work = h->placed();
     if (has_crossed_segments(work)) {
       out.value = std::numeric_limits<double>::infinity();
       return;
     }
     const int n = h->n();
-    const auto terms = active_terms(work, find_pair_images(work, 0.0, PairSearch::automatic), true);
+    const std::vector<Term>& terms = h->terms();
     out.hessian = dense_enthalpy_hessian(terms, n, h->scale(), affine_derivatives(terms, n), 4.0 * P_t * work.box.area());
   };
 }
