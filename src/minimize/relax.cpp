@@ -138,10 +138,6 @@ RelaxResult relax(Packing& p, const RelaxOptions& opt) {
 
 RelaxResult relax_trust_region(Packing& p, const RelaxOptions& opt) {
   RelaxResult res;
-  if (p.n_dof() > kTrustRegionDofLimit) {
-    res.message = "too many degrees of freedom for the trust-region relaxation";
-    return res;
-  }
   NeighbourList nl;
   TrustRegionOptions to;
   to.gradient_tol = opt.newton.force_tol;

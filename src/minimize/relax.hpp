@@ -40,9 +40,6 @@ struct RelaxResult {
 /// Relax p in place at its box. Never throws on non-convergence: see the result.
 RelaxResult relax(Packing& p, const RelaxOptions& opt = {});
 
-/// Degrees of freedom up to which the trust-region relaxations work (dense Hessians).
-inline constexpr int kTrustRegionDofLimit = 400;
-
 /// The same minimisation by trust-region Newton (src/minimize/trust_region.hpp, dense exact
 /// Hessian), for states where FIRE crawls for millions of steps past a saddle or along a nearly
 /// flat valley: it follows the negative curvature and converges in tens to thousands of cheap

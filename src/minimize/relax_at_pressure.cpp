@@ -186,8 +186,10 @@ RelaxResult relax_at_pressure(Packing& p, double P_t, const RelaxOptions& opt) {
   return res;
 }
 
-DenseObjective enthalpy_objective(const Packing& ref, double P_t) {
-  auto h = std::make_shared<Enthalpy>(ref, P_t);
+namespace {
+
+/// The trust-region objective of the enthalpy h (value, gradient and exact Hessian in (x, s)).
+DenseObjective enthalpy_objective(std::shared_ptr<Enthalpy> h, double P_t) {
   return [h, P_t](const Eigen::VectorXd& x, DenseEvaluation& out) {
     out.value = h->value(x, out.gradient, true);
     const Packing& work = h->placed();
@@ -201,21 +203,21 @@ DenseObjective enthalpy_objective(const Packing& ref, double P_t) {
   };
 }
 
+}  // namespace
+
+DenseObjective enthalpy_objective(const Packing& ref, double P_t) {
+  return enthalpy_objective(std::make_shared<Enthalpy>(ref, P_t), P_t);
+}
+
 RelaxResult relax_at_pressure_trust_region(Packing& p, double P_t, const RelaxOptions& opt) {
   if (!(P_t > 0)) throw std::invalid_argument("target pressure must be positive");
   RelaxResult res;
-  if (p.n_dof() + 1 > kTrustRegionDofLimit) {
-    res.message = "too many degrees of freedom for the trust-region relaxation";
-    return res;
-  }
-  const DenseObjective f = enthalpy_objective(p, P_t);
-  const int n = p.n_dof();
+  const auto h = std::make_shared<Enthalpy>(p, P_t);
   TrustRegionOptions to;
   to.gradient_tol = std::max(opt.fire.force_tol, 1e-7 * P_t);  // FIRE's tolerance in relax_at_pressure
-  Enthalpy h(p, P_t);
-  Eigen::VectorXd x = h.start();
-  const TrustRegionResult tr = trust_region_minimize(f, x, translation_gauge(p, n + 1), to);
-  p = h.place(x);
+  Eigen::VectorXd x = h->start();
+  const TrustRegionResult tr = trust_region_minimize(enthalpy_objective(h, P_t), x, translation_gauge(p, h->n() + 1), to);
+  p = h->place(x);
   res.converged = tr.converged;
   res.newton_iterations = tr.iterations;
   res.max_force = tr.max_gradient;

@@ -70,6 +70,10 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
                                         const TrustRegionOptions& opt) {
   TrustRegionResult res;
   const int n = static_cast<int>(x.size());
+  if (n > opt.max_size) {
+    res.message = "too many degrees of freedom (" + std::to_string(n) + " > " + std::to_string(opt.max_size) + ")";
+    return res;
+  }
   const Eigen::MatrixXd B = complement_basis(gauge, n);
   DenseEvaluation e, trial;
   f(x, e);

@@ -27,6 +27,9 @@ struct TrustRegionOptions {
   int max_iterations = 5000;
   double initial_radius = 1e-3;
   double max_radius = 0.1;
+  /// Largest problem it takes (dense Hessians and a full eigen-decomposition per iteration);
+  /// above it, it returns at once, not converged.
+  int max_size = 400;
 };
 
 struct TrustRegionResult {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "minimize/trust_region.hpp"
 
@@ -46,6 +47,27 @@ TEST(TrustRegion, MinimisesTheRosenbrockFunction) {
   EXPECT_NEAR(v[0], 1.0, 1e-10);
   EXPECT_NEAR(v[1], 1.0, 1e-10);
   EXPECT_LT(r.iterations, 200);
+}
+
+// Above max_size it neither evaluates nor moves, and says why.
+TEST(TrustRegion, RefusesAProblemAboveItsSizeLimit) {
+  int calls = 0;
+  const DenseObjective f = [&calls](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    ++calls;
+    e.value = v.squaredNorm();
+    e.gradient = 2 * v;
+    e.hessian = 2 * Eigen::MatrixXd::Identity(v.size(), v.size());
+  };
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(3, 0.5);
+  TrustRegionOptions o;
+  o.max_size = 2;
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(3), o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(v, Eigen::VectorXd::Constant(3, 0.5));
+  EXPECT_NE(r.message.find("too many degrees of freedom"), std::string::npos) << r.message;
+  o.max_size = 3;
+  EXPECT_TRUE(trust_region_minimize(f, v, no_gauge(3), o).converged);
 }
 
 // f = (x0 - x1 - 1)^2 + x2^2 is flat along (1, 1, 0): with that direction as gauge the iterate
