@@ -118,13 +118,22 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
     double rho = 0;
     if (std::isfinite(trial.value)) {
       const double actual = e.value - trial.value;
-      const double noise = 64 * eps * std::max(std::abs(e.value), std::abs(trial.value));
+      const double noise =
+          64 * std::max({eps * std::abs(e.value), eps * std::abs(trial.value), e.roundoff, trial.roundoff});
       if (predicted > noise) {
         rho = actual / predicted;
         accept = rho >= 0.1;
-      } else {  // the model's gain is round-off: judge by the gradient, as Newton would
-        accept = actual >= -noise && trial.gradient.cwiseAbs().maxCoeff() < res.max_gradient;
-        rho = accept ? 0.5 : 0.0;
+      } else {
+        // The model's gain is round-off: judge by the gradient, whose round-off is far smaller.
+        // A step is good if max |gradient| drops (as Newton would judge it), or if the gradient
+        // at the trial point is the model's (to a tenth of the gradient): then the model holds
+        // and the radius may grow, which lets a state creep along a valley too flat for its
+        // energy drop to be seen (a slider under a residual force of 3e-12 at curvature 2e-12).
+        const Eigen::VectorXd model_gradient = gr + Hr * pr;
+        const double mismatch = (B.transpose() * trial.gradient - model_gradient).norm();
+        const bool model_holds = mismatch <= 0.1 * gr.norm();
+        accept = actual >= -noise && (trial.gradient.cwiseAbs().maxCoeff() < res.max_gradient || model_holds);
+        rho = !accept ? 0.0 : model_holds ? 1.0 : 0.5;
       }
     }
     if (!accept || rho < 0.25) {

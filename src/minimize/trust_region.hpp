@@ -15,6 +15,9 @@ struct DenseEvaluation {
   double value = 0;
   Eigen::VectorXd gradient;
   Eigen::MatrixXd hessian;
+  /// Round-off of value, where it is larger than eps |value| (a sum of springs whose lengths carry
+  /// round-off); 0 if not known.
+  double roundoff = 0;
 };
 using DenseObjective = std::function<void(const Eigen::VectorXd& x, DenseEvaluation& out)>;
 
@@ -45,7 +48,8 @@ struct TrustRegionResult {
 /// trust radius exactly (eigen-decomposition of the Hessian, including the hard case, so that a
 /// saddle with zero gradient is left along its most negative direction); steps are accepted when
 /// the value drops by at least a tenth of the model's prediction, or, where the prediction is
-/// below the round-off of the value, when max |gradient| drops. `gauge` holds orthonormal columns
+/// below the round-off of the value (64 times the larger of eps |value| and the objective's
+/// DenseEvaluation::roundoff), when max |gradient| drops. `gauge` holds orthonormal columns
 /// of exact zero modes (e.g. translations) along which nothing moves; it may have no columns.
 TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd& x, const Eigen::MatrixXd& gauge,
                                         const TrustRegionOptions& opt = {});

@@ -1,6 +1,9 @@
 // Assembly of energy, gradient and Hessian from terms.
 #include "model/energy.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace phigamma {
 
 int scatter_entries(const Term& t, std::array<ScatterEntry, 6>& e) {
@@ -24,6 +27,12 @@ double energy(const std::vector<Term>& terms) {
   double u = 0;
   for (const Term& t : terms) u += t.V;
   return u;
+}
+
+double energy_roundoff(const std::vector<Term>& terms, double L) {
+  double e = 0;
+  for (const Term& t : terms) e += std::abs(t.dV) * L + t.V;
+  return std::numeric_limits<double>::epsilon() * e;
 }
 
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof) {

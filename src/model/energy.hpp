@@ -12,6 +12,10 @@ namespace phigamma {
 
 /// U = sum over terms of V(r) [epsilon].
 double energy(const std::vector<Term>& terms);
+/// The round-off of energy(terms) for distances measured in a box of side L: each r carries an
+/// error of ~eps L, so each V one of ~|V'| eps L, far above eps U when the overlaps are small
+/// (V ~ delta^2, V' ~ delta: at U = 5e-11, N = 6, ~1e-21 against eps U = 1e-26).
+double energy_roundoff(const std::vector<Term>& terms, double L);
 /// dU/dq (length n_dof): minus the forces and torques.
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof);
 /// The same into g (resized to n_dof; no allocation when it already has that size).

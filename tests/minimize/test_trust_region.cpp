@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -47,6 +48,35 @@ TEST(TrustRegion, MinimisesTheRosenbrockFunction) {
   EXPECT_NEAR(v[0], 1.0, 1e-10);
   EXPECT_NEAR(v[1], 1.0, 1e-10);
   EXPECT_LT(r.iterations, 200);
+}
+
+// A valley too flat for its energy drop to be seen: f = C + a x - c x^2/2 + k x^4/4 + y^2/2 with
+// a residual force a = 3e-12 and round-off noise of 1e-13 in the value (declared as roundoff),
+// above the whole drop of the descent (~3e-12 over |x| ~ 1.5, at most 3e-13 per step of 0.1). Along the descent the gradient first grows
+// (a + c |x| - k |x|^3), so judging steps by a drop of max |gradient| alone rejects them all and
+// the trust region collapses; the gradient matches the model's, and steps are accepted and grow.
+TEST(TrustRegion, CreepsAlongAValleyWhoseEnergyDropIsBelowTheRoundoff) {
+  constexpr double a = 3e-12, c = 1e-13, k = 1e-12, noise = 1e-13;
+  int evaluations = 0;
+  const DenseObjective f = [&](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    ++evaluations;
+    const double x = v[0], y = v[1];
+    e.value = 1.0 + a * x - 0.5 * c * x * x + 0.25 * k * x * x * x * x + 0.5 * y * y +
+              noise * std::sin(1e6 * x + 3e5 * y);
+    e.roundoff = noise;
+    e.gradient = Eigen::Vector2d(a - c * x + k * x * x * x, y);
+    e.hessian = Eigen::Matrix2d{{-c + 3 * k * x * x, 0}, {0, 1}};
+  };
+  Eigen::VectorXd v = Eigen::Vector2d(0.0, 1e-3);
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(2));
+  ASSERT_TRUE(r.converged) << r.message;
+  // At the minimum a - c x + k x^3 = 0 (x = -1.46536), to the gradient tolerance 1e-14.
+  const double x = v[0];
+  EXPECT_LT(std::abs(a - c * x + k * x * x * x), 1e-14);
+  EXPECT_NEAR(x, -1.46536, 2e-3);
+  EXPECT_NEAR(v[1], 0.0, 1e-14);
+  EXPECT_LT(r.iterations, 100);
+  std::printf("[ measured ] flat valley: x = %.9f in %d iterations (%d evaluations)\n", x, r.iterations, evaluations);
 }
 
 // Above max_size it neither evaluates nor moves, and says why.

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
+#include <cstdio>
+#include <cmath>
 #include <numeric>
 
 #include "support/random_states.hpp"
@@ -147,6 +150,40 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   const Case& c = info.param;
   return "N" + std::to_string(c.N) + "_R" + std::to_string(static_cast<int>(c.R * 100)) + "_g" +
          std::to_string(static_cast<int>(c.gamma * 10));
+}
+
+// U is invariant under translation, so its spread over translated copies is round-off. With a
+// small overlap delta that round-off is ~eps L |V'| ~ eps L delta, far above eps U ~ eps delta^2:
+// energy_roundoff must cover it (the trust region judges its steps by it).
+TEST(EnergyRoundoff, BoundsTheSpreadOfTheEnergyOverTranslations) {
+  for (double R : {1.0, 2.0}) {
+    Packing p = make_bidisperse(2, R, 5.0, 0.3);
+    const double sigma = 1.2, delta = 1e-6;  // sigma_AB of a small and a large particle
+    p.set_centre(0, Eigen::Vector2d(1.1, 2.3));
+    p.set_centre(1, Eigen::Vector2d(1.1, 2.3) + sigma * (1 - delta) * Eigen::Vector2d(0.6, 0.8));
+    if (R > 1) {
+      // Parallel rods side by side: the centre line is perpendicular to both.
+      p.set_theta(0, std::atan2(-0.6, 0.8));
+      p.set_theta(1, std::atan2(-0.6, 0.8));
+    }
+    const auto terms = fresh_terms(p, false);
+    // One term for disks; parallel rods touch along their length, one term per end.
+    ASSERT_EQ(terms.size(), R > 1 ? 2u : 1u) << "R " << R;
+    const double U0 = energy(terms);
+    ASSERT_NEAR(U0, terms.size() * 0.5 * delta * delta, 1e-3 * U0) << "R " << R;
+    double spread = 0;
+    for (int k = 1; k <= 400; ++k) {
+      Packing t = p;
+      const Eigen::Vector2d shift(0.0137 * k, -0.0071 * k);
+      for (int i = 0; i < 2; ++i) t.set_centre(i, p.centre(i) + shift);
+      spread = std::max(spread, std::abs(fresh_energy(t) - U0));
+    }
+    const double bound = energy_roundoff(terms, p.box.L);
+    std::printf("[ measured ] R %.0f: U %.2e, spread %.2e, energy_roundoff %.2e, eps U %.2e\n", R, U0, spread, bound,
+                std::numeric_limits<double>::epsilon() * U0);
+    EXPECT_GT(spread, 1e3 * std::numeric_limits<double>::epsilon() * U0) << "R " << R;
+    EXPECT_LT(spread, 16 * bound) << "R " << R;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, EnergyCase, ::testing::ValuesIn(all_cases()), case_name);
