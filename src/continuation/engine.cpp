@@ -224,6 +224,9 @@ class Engine {
   /// energy, enthalpy on pressure paths); false if there is no such step.
   bool step_off_saddle(Packing& p) const;
   bool cage_rattler(Point& cur, const Point& caged);
+  /// Record a jump change into an unjammed state (`past`, relaxed; possible on fixed-gamma paths,
+  /// where the new state's phi_J can be above phi) and end the path on it.
+  void push_unjamming(EventRecord rec, const Packing& past, double U0, double S0, double G0);
   double dir() const { return m_dir; }
   double step_limit(const Point& pt) const;
   static double instability_value(const Point& pt) {
@@ -766,12 +769,11 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     np = make_point(touching);
     rec.point = true;
   } else {
+    // The caged state is no stable state of either network: a jump change, relaxed as the others
+    // are (with their fallbacks and saddle steps, and recorded if it unjams).
     Packing after = caged.p;
-    relax(after, m_opt.relax);
-    if (m_opt.kind == PathKind::pressure) after = compress_to_pressure(after, m_opt.P_target, m_opt.compression()).packing;
-    set_family(family_of(after));
-    if (!m_fam->correct(after, m_opt.kind, m_opt.P_target).converged) {
-      m_res.message = "corrector failed after a rattler was caged";
+    if (!relax_after_jump(after)) {
+      if (m_res.unjammed) push_unjamming(std::move(rec), after, U0, S0, G0);
       return false;
     }
     np = make_point(after);
@@ -782,6 +784,21 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   cur = std::move(np);
   begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
   return true;
+}
+
+void Engine::push_unjamming(EventRecord rec, const Packing& past, double U0, double S0, double G0) {
+  rec.point = false;
+  rec.after = past;
+  rec.gamma_after = past.box.gamma;
+  rec.phi_after = packing_fraction(past);
+  const auto terms = active_terms(past, find_pair_images(past, 0.0, PairSearch::automatic), false);
+  rec.P_after = pressure(terms, past.box);
+  rec.dU = energy(terms) - U0;
+  rec.dSigma = -S0;
+  rec.dG = -G0;
+  rec.dphi = rec.phi_after - rec.phi;
+  m_res.events.push_back(std::move(rec));
+  m_res.final_state = past;
 }
 
 void Engine::push_event(EventRecord rec, const Point& after, double U0, double S0, double G0,
@@ -1081,22 +1098,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
       apply_shear(past, m_dir * m_opt.jump_offset);
     }
     if (!relax_after_jump(past)) {
-      if (m_res.unjammed) {
-        // A jump into an unjammed state (possible on fixed-gamma paths: the new state's phi_J is
-        // above phi): recorded, and the path ends on the relaxed unjammed state.
-        rec.point = false;
-        rec.after = past;
-        rec.gamma_after = past.box.gamma;
-        rec.phi_after = packing_fraction(past);
-        const auto terms = active_terms(past, find_pair_images(past, 0.0, PairSearch::automatic), false);
-        rec.P_after = pressure(terms, past.box);
-        rec.dU = energy(terms) - U0;
-        rec.dSigma = -S0;
-        rec.dG = -G0;
-        rec.dphi = rec.phi_after - rec.phi;
-        m_res.events.push_back(std::move(rec));
-        m_res.final_state = past;
-      }
+      if (m_res.unjammed) push_unjamming(std::move(rec), past, U0, S0, G0);
       return false;
     }
     next = make_point(past);

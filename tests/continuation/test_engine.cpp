@@ -353,6 +353,46 @@ TEST(Engine, AJumpThatFireDoesNotFinishAtFixedPressureFindsAStableFamily) {
   EXPECT_LT(it->dU, 0.0);
 }
 
+// N = 6, R = 2 map of seed 6 (41 x 101 grid), column gamma = 0.925: the jamming-line state.
+// Compressed at fixed gamma, a rattler is caged 5.5e-6 above phi_J, in a state stable on neither
+// network: a jump change. That relaxation used to be FIRE at the fixed box and the corrector, with
+// none of the fallbacks of the other jumps, and failed ("corrector failed after a rattler was
+// caged"; the column was empty). Both FIRE relaxations crawl there for their 2e6 iterations (a
+// residual force of 1.9e-12 along a valley of curvature ~1e-12), and the trust region from where
+// FIRE stopped saw the energy drop of its steps only as round-off until its acceptance test
+// learned the energy's round-off (~eps |V'| L, ~1e-21 here, not eps U ~ 1e-26).
+Packing caging_jump_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.0e430cfce178dp+2, 0x1.d99999999999ap-1,
+      {0x1.f1b3616609bbfp+2, 0x1.d8f9f4200a91fp+1, -0x1.7aa344791b823p-1, 0x1.3de2204b8b183p+2, 0x1.1ebb51f749ed1p+2,
+       -0x1.28f7ebcf1565ep+1, 0x1.450ac225c9906p-2, 0x1.da5382ec9c16ep-1, -0x1.5d8bceb201c62p+2, 0x1.9e0a90c5a7251p+2,
+       0x1.2395b5e82f6a8p+1, -0x1.28f7e9a35e9a9p+1, 0x1.4e871f8d82e2bp+2, 0x1.7fbbac2a839d0p+1, 0x1.a49f167c7feb6p-1,
+       0x1.89fa9c437612dp+1, 0x1.1dc4ccb84466cp+0, -0x1.28f7e4439a37cp+1});
+}
+
+TEST(Engine, ACagingThatIsAJumpChangeIsRelaxedLikeTheOtherJumps) {
+  // The steps of `phigamma family FILE --follow phi --to 0.999` (51 samples), which met the caging;
+  // other steps meet an instability first. Stopped at P = 1e-5, past the jump.
+  const Packing start = caging_jump_state();
+  const double phi0 = packing_fraction(start), phi_end = 0.999;
+  std::vector<double> samples;
+  for (int k = 0; k < 51; ++k) samples.push_back(phi0 + (phi_end - phi0) * k / 50.0);
+  EngineOptions o = test::path_options(PathKind::gamma, 0.0, phi_end, samples, SampleDetail::moduli);
+  o.stop_pressure = 1e-5;
+  const PathResult r = follow_path(start, o);
+  ASSERT_TRUE(r.completed) << r.message;
+  test::EventStats st;
+  test::check_records(r, PathKind::gamma, "caging_jump");
+  test::check_events(r, PathKind::gamma, 0.0, "caging_jump", st, test::check_balance | test::check_classification);
+  st.print("caging_jump");
+  ASSERT_FALSE(r.events.empty());
+  const EventRecord& e = r.events.front();
+  EXPECT_EQ(e.kind, EventKind::contact_close);
+  EXPECT_FALSE(e.point);
+  EXPECT_NEAR(e.phi, 0.88908027, 1e-7);
+  EXPECT_LT(e.dU, 0.0);
+}
+
 // N = 6 disk map (seed 1), column gamma = 0.1925: the jamming-line state. Compressed at fixed gamma,
 // a rattler is caged near phi = 0.858764 and joins the network with three contacts. With short
 // steps the bisection used to stop first where the rattler presses on its cage but is still a
