@@ -49,7 +49,8 @@ struct TrustRegionResult {
 /// saddle with zero gradient is left along its most negative direction); steps are accepted when
 /// the value drops by at least a tenth of the model's prediction, or, where the prediction is
 /// below the round-off of the value (64 times the larger of eps |value| and the objective's
-/// DenseEvaluation::roundoff), when max |gradient| drops. `gauge` holds orthonormal columns
+/// DenseEvaluation::roundoff), when max |gradient| drops or the gradient at the trial point is the
+/// model's to a tenth (then the radius may grow as well). `gauge` holds orthonormal columns
 /// of exact zero modes (e.g. translations) along which nothing moves; it may have no columns.
 TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd& x, const Eigen::MatrixXd& gauge,
                                         const TrustRegionOptions& opt = {});
