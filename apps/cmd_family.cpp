@@ -74,8 +74,9 @@ void add_family(CLI::App& app, const Context& ctx) {
     }
     if (kind != PathKind::gamma && std::isnan(o->to)) throw std::invalid_argument("--follow gamma needs --to GAMMA");
     if (!std::isnan(o->to_pressure) && !(o->to_pressure > 0)) throw std::invalid_argument("--to-pressure must be > 0");
-    if (kind == PathKind::gamma && !std::isnan(o->to) && !(o->to > 0 && o->to < 1)) {
-      throw std::invalid_argument("--to must be a packing fraction in (0, 1) with --follow phi (got " + num(o->to) + ")");
+    // Overlapping particles can pass phi = 1 (the R = 2 maps compress to phi_J + 0.12 ~ 1.02).
+    if (kind == PathKind::gamma && !std::isnan(o->to) && !(o->to > 0 && o->to < 2)) {
+      throw std::invalid_argument("--to must be a packing fraction in (0, 2) with --follow phi (got " + num(o->to) + ")");
     }
     if (!(o->step > 0) || !(o->max_step > 0)) throw std::invalid_argument("--step and --max-step must be > 0");
     if (o->samples < 0) throw std::invalid_argument("--samples must be >= 0");

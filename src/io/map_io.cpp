@@ -84,9 +84,10 @@ MapConfig read_map_config(const std::string& path) {
   if (!(c.P0 > 0)) bad("P0 must be > 0");
   if (!(c.gamma_max > 0)) bad("gamma_max must be > 0");
   if (c.n_gamma < 2 || c.n_phi < 2) bad("n_gamma and n_phi must be >= 2");
-  if (!std::isnan(c.phi_min) && !std::isnan(c.phi_max) && !(c.phi_min < c.phi_max && c.phi_max < 1)) {
-    bad("need phi_min < phi_max < 1");
-  }
+  // Overlapping particles can pass phi = 1 (the R = 2 maps to phi_J + 0.12 reach 1.02).
+  if (!std::isnan(c.phi_min) && !(c.phi_min > 0 && c.phi_min < 2)) bad("phi_min must lie in (0, 2)");
+  if (!std::isnan(c.phi_max) && !(c.phi_max > 0 && c.phi_max < 2)) bad("phi_max must lie in (0, 2)");
+  if (!std::isnan(c.phi_min) && !std::isnan(c.phi_max) && !(c.phi_min < c.phi_max)) bad("need phi_min < phi_max");
   if (!(c.phi_below >= 0) || !(c.phi_above > 0)) bad("phi_below must be >= 0 and phi_above > 0");
   if (c.method != "continuation" && c.method != "brute_force" && c.method != "brute_force_fire") {
     bad("method must be continuation, brute_force or brute_force_fire");

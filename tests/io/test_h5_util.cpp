@@ -194,8 +194,9 @@ TEST_F(io_H5Util, SmallDatasetsAreCompactAndLargeGridsDeflatedByRows) {
 
 TEST_F(io_H5Util, GroupsOfUpTo32LinksAndAttributesKeepThemInTheirHeader) {
   const H5::Group g = h5::require_group(file, "/families/0/samples");
-  for (int k = 0; k < 16; ++k) h5::write_double_dataset(g, "d" + std::to_string(k), std::vector<double>{1.0 * k});
-  for (int k = 0; k < 18; ++k) h5::write_double_attribute(g, "a" + std::to_string(k), k);
+  // std::string(1, c) + ...: GCC 12 warns (-Wrestrict, a false positive) on "d" + std::to_string(k).
+  for (int k = 0; k < 16; ++k) h5::write_double_dataset(g, std::string(1, 'd') + std::to_string(k), std::vector<double>{1.0 * k});
+  for (int k = 0; k < 18; ++k) h5::write_double_attribute(g, std::string(1, 'a') + std::to_string(k), k);
   H5G_info_t info;
   ASSERT_GE(H5Gget_info(g.getId(), &info), 0);
   EXPECT_EQ(info.storage_type, H5G_STORAGE_TYPE_COMPACT);

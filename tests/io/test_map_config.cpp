@@ -1,0 +1,38 @@
+// Tests of read_map_config (src/io/map_io): the range of an explicit phi grid.
+#include "io/map_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include "io/scratch.hpp"
+
+namespace phigamma {
+namespace {
+
+MapConfig read_with_phi(const test::ScratchDir& dir, const std::string& phi_keys) {
+  const std::string path = dir.file("map.json");
+  test::write_text(path, R"({"name": "t", "N": 6, "R": 2.0, "n_gamma": 5, "n_phi": 5, )" + phi_keys + "}");
+  return read_map_config(path);
+}
+
+// Overlapping particles can pass phi = 1: the R = 2 maps to phi_J + 0.12 reach 1.02, and an
+// explicit grid must be able to say so.
+TEST(io_MapConfig, AcceptsAnExplicitPhiGridAboveOne) {
+  const test::ScratchDir dir;
+  const MapConfig c = read_with_phi(dir, R"("phi_min": 0.85, "phi_max": 1.03)");
+  EXPECT_DOUBLE_EQ(c.phi_min, 0.85);
+  EXPECT_DOUBLE_EQ(c.phi_max, 1.03);
+}
+
+TEST(io_MapConfig, RejectsAPhiOutsideItsRangeOrInTheWrongOrder) {
+  const test::ScratchDir dir;
+  EXPECT_NE(test::runtime_error_of([&] { read_with_phi(dir, R"("phi_min": 0.85, "phi_max": 2.5)"); }).find("phi_max"),
+            std::string::npos);
+  EXPECT_NE(test::runtime_error_of([&] { read_with_phi(dir, R"("phi_min": -0.1, "phi_max": 0.9)"); }).find("phi_min"),
+            std::string::npos);
+  EXPECT_NE(test::runtime_error_of([&] { read_with_phi(dir, R"("phi_max": 0.0)"); }).find("phi_max"), std::string::npos);
+  EXPECT_NE(test::runtime_error_of([&] { read_with_phi(dir, R"("phi_min": 0.9, "phi_max": 0.85)"); }).find("phi_min < phi_max"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace phigamma
