@@ -103,6 +103,40 @@ class Engine {
   PathResult run(const Packing& start);
 
  private:
+  // --- the path
+  /// The path's first state: start brought to force balance and onto the path (P = P_t for
+  /// pressure paths) on its own family, which becomes the current one; nothing (message set) if
+  /// that fails.
+  std::optional<Point> start_point(const Packing& start);
+  /// The direction of the path and its targets from cur: grid samples in path order and the
+  /// pressure targets.
+  void set_targets(const Point& cur);
+  /// Samples in (cur, nxt]: solved on the family, without test functions (the step as a whole
+  /// has been checked for events), so that dense samples cost one corrector each; after the
+  /// first, each is predicted by extrapolation from the states before it (a 1e-4 step from
+  /// its neighbours rather than from cur: the corrector needs one or two iterations).
+  /// Each is checked against the true energy: a contact that closes and reopens inside the
+  /// step shows up there, and the step is then retried shorter. False, with nothing recorded, if
+  /// a sample shows that the step is not clean.
+  bool sample_step(const Point& cur, const Point& nxt);
+  /// Samples that fall before the event at ev, solved from cur.
+  void sample_before(const Point& cur, const Point& ev);
+  /// Pressure targets of gamma paths (the samples and the stop) that P crosses between a and b, in
+  /// path order: landed on by regula falsi in tau (P is smooth on the family), solved from a, and
+  /// recorded as samples. Each target is taken once, at its first crossing. Returns the state at
+  /// the stop pressure if the path reaches it there (targets beyond it are left).
+  std::optional<Point> land_pressures(const Point& a, const Point& b);
+  /// The test functions of cur that nxt has crossed (valid at cur, invalid at nxt), and whether
+  /// another dips below zero in between (a cubic Hermite through the values and rates: a double
+  /// crossing inside the step).
+  struct Crossings {
+    std::vector<const TestFunction*> crossed;
+    bool dip = false;
+  };
+  Crossings crossings(const Point& cur, const Point& nxt) const;
+  /// Other test functions at zero at the event state ev join the event set (e.g. the other contacts
+  /// of a particle becoming a rattler), and so does the twin of an end-end contact in it.
+  void join_simultaneous(const Point& ev, std::vector<TestFunction>& set) const;
   // --- states of the current family
   /// The state of the family at tau, predicted from base and corrected; `correction` (if given)
   /// receives max |q - q_predicted|.
@@ -170,6 +204,8 @@ class Engine {
   /// The sample at pt; min_eigenvalue: lambda_min of fam at pt if already computed (NaN: compute it).
   Sample sample(const Point& pt, const FrozenNetwork& fam, double min_eigenvalue = kNaN);
   void add_sample(FamilyRecord& f, const Point& pt) { add_sample(f, pt, sample(pt, *m_fam)); }
+  /// A sample of the current family at pt.
+  void record_sample(const Point& pt) { add_sample(m_res.families.back(), pt); }
   void add_sample(FamilyRecord& f, const Point& pt, Sample s) {
     f.samples.push_back(std::move(s));
     if (m_opt.keep_sample_states) f.sample_states.push_back(pt.p);
@@ -261,6 +297,9 @@ class Engine {
   std::vector<std::pair<double, Packing>> m_family_states;  // accepted states of the current family
   double m_prev_lambda = std::numeric_limits<double>::quiet_NaN();  // lambda_min one step back
   double m_prev_tau = 0;
+  std::vector<double> m_samples;    // the path's sample parameters, in path order
+  std::size_t m_next_sample = 0;    // the first of m_samples not yet recorded
+  std::vector<double> m_p_samples;  // pressure targets not yet landed on (gamma paths)
   /// Cagings in a row that left the rattler a rattler (no event; see cage_rattler).
   static constexpr int kQuietCagings = 10;
   int m_quiet_cagings = 0;
@@ -1108,7 +1147,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
   return true;
 }
 
-PathResult Engine::run(const Packing& start) {
+std::optional<Point> Engine::start_point(const Packing& start) {
   Packing p0 = start;
   {
     // Start from a force-balanced state of the true energy.
@@ -1130,7 +1169,7 @@ PathResult Engine::run(const Packing& start) {
       if (!rr.converged || !rr.jammed) {
         m_res.message = rr.converged ? "the start state is not jammed" : "the start state does not relax";
         m_res.final_state = p0;
-        return m_res;
+        return std::nullopt;
       }
     }
   }
@@ -1144,7 +1183,7 @@ PathResult Engine::run(const Packing& start) {
     if (!c0.converged) {
       m_res.message = "the corrector does not converge at the start state";
       m_res.final_state = p0;
-      return m_res;
+      return std::nullopt;
     }
     cur = make_point(p0);
     if (starts_valid(cur) || attempt == 4) break;
@@ -1154,66 +1193,178 @@ PathResult Engine::run(const Packing& start) {
   if (!relax_rattlers(cur)) {
     m_res.message = "a rattler of the start state does not fit its cage at P_t";
     m_res.final_state = cur.p;
-    return m_res;
+    return std::nullopt;
   }
+  return cur;
+}
+
+void Engine::set_targets(const Point& cur) {
   m_dir = m_opt.tau_end >= cur.tau ? 1.0 : -1.0;
   // Targets to land on exactly, in path order.
-  std::vector<double> samples;
+  m_samples.clear();
   for (double s : m_opt.sample_at) {
-    if (m_dir * (s - cur.tau) >= 0 && m_dir * (m_opt.tau_end - s) >= 0) samples.push_back(s);
+    if (m_dir * (s - cur.tau) >= 0 && m_dir * (m_opt.tau_end - s) >= 0) m_samples.push_back(s);
   }
-  std::sort(samples.begin(), samples.end(), [&](double a, double b) { return m_dir * a < m_dir * b; });
-  size_t next_sample = 0;
-  std::vector<double> p_samples = m_opt.sample_pressures;
-  std::sort(p_samples.begin(), p_samples.end());
-  begin_family(cur, -1);
-  auto record_sample = [&](const Point& pt) { add_sample(m_res.families.back(), pt); };
-  // Pressure targets of gamma paths (the samples and the stop) that P crosses between a and b, in
-  // path order: landed on by regula falsi in tau (P is smooth on the family), solved from a, and
-  // recorded as samples. Each target is taken once, at its first crossing. Returns the state at
-  // the stop pressure if the path reaches it there (targets beyond it are left).
-  auto land_pressures = [&](const Point& a, const Point& b) -> std::optional<Point> {
-    if (m_opt.kind != PathKind::gamma || b.e.P == a.e.P) return std::nullopt;
-    const double stop = m_opt.stop_pressure;
-    const bool rising = b.e.P > a.e.P;
-    auto crossed_by = [&](double Pt) { return (a.e.P - Pt) * (b.e.P - Pt) < 0 || (b.e.P == Pt); };
-    std::vector<double> targets;
-    for (double Pt : p_samples) {
-      if (crossed_by(Pt)) targets.push_back(Pt);
-    }
-    const bool stops = std::isfinite(stop) && crossed_by(stop);
-    if (stops) targets.push_back(stop);
-    std::sort(targets.begin(), targets.end(), [&](double x, double y) { return rising ? x < y : x > y; });
-    targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-    for (double Pt : targets) {
-      if (stops && (rising ? Pt > stop : Pt < stop)) break;
-      double lo = a.tau, hi = b.tau, Plo = a.e.P, Phi = b.e.P;
-      std::optional<Packing> hit;
-      for (int it = 0; it < 60; ++it) {
-        const double m = lo + (Pt - Plo) * (hi - lo) / (Phi - Plo);
-        hit = solve_at(a, m);
-        if (!hit) break;
-        const double Pm = evaluation(*hit).P;
-        if (std::abs(Pm - Pt) <= 1e-12 * Pt) break;
-        if ((Pm - Pt) * (Plo - Pt) > 0) {
-          lo = m;
-          Plo = Pm;
-        } else {
-          hi = m;
-          Phi = Pm;
-        }
-      }
-      if (!hit) continue;
-      Point hp = make_point(*hit);
-      record_sample(hp);
-      p_samples.erase(std::remove(p_samples.begin(), p_samples.end(), Pt), p_samples.end());
-      if (stops && Pt == stop) return hp;
-    }
-    return std::nullopt;
+  std::sort(m_samples.begin(), m_samples.end(), [&](double a, double b) { return m_dir * a < m_dir * b; });
+  m_next_sample = 0;
+  m_p_samples = m_opt.sample_pressures;
+  std::sort(m_p_samples.begin(), m_p_samples.end());
+}
+
+Engine::Crossings Engine::crossings(const Point& cur, const Point& nxt) const {
+  // nxt's test functions by key (a sorted vector: a map cost an allocation per test function at
+  // every step); keys are unique, and a repeated one would resolve to its last entry as in a map.
+  std::vector<std::pair<TestKey, const TestFunction*>> at_next;
+  at_next.reserve(nxt.tests.size());
+  for (const TestFunction& f : nxt.tests) at_next.emplace_back(key_of(f), &f);
+  std::stable_sort(at_next.begin(), at_next.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  auto next_of = [&](const TestKey& k) -> const TestFunction* {
+    const auto it = std::upper_bound(at_next.begin(), at_next.end(), k,
+                                     [](const TestKey& x, const auto& e) { return x < e.first; });
+    return it == at_next.begin() || std::prev(it)->first != k ? nullptr : std::prev(it)->second;
   };
-  while (next_sample < samples.size() && samples[next_sample] == cur.tau) {
+  Crossings out;
+  for (const TestFunction& f : cur.tests) {
+    const TestFunction* g = next_of(key_of(f));
+    if (g == nullptr) continue;
+    const double eps = crossing_eps(f);
+    if (f.value > -eps && g->value < -eps) {
+      out.crossed.push_back(&f);
+    } else if (f.has_rate && g->has_rate &&
+               hermite_dips(f.value + eps, f.rate, g->value + eps, g->rate,
+                            std::abs(nxt.tau - cur.tau)) &&
+               std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
+      out.dip = true;
+    }
+  }
+  return out;
+}
+
+bool Engine::sample_step(const Point& cur, const Point& nxt) {
+  std::vector<double> taus;
+  for (size_t k = m_next_sample; k < m_samples.size() && m_dir * (m_samples[k] - nxt.tau) <= 1e-14; ++k) {
+    if (std::abs(m_samples[k] - nxt.tau) > 1e-14) taus.push_back(m_samples[k]);
+  }
+  std::vector<Sample> dense;
+  std::vector<Point> inside;
+  if (interpolated_samples(cur, nxt, taus, dense)) {
+    for (Sample& s : dense) m_res.families.back().samples.push_back(std::move(s));
+    m_next_sample += taus.size();
+    taus.clear();  // nothing left to solve
+  }
+  inside.reserve(taus.size());  // the history points into it
+  std::vector<double> inside_lambda;
+  std::vector<const Point*> history{&cur};
+  for (double tau : taus) {
+    std::optional<Point> sp = solve_sample(history, tau);
+    if (!sp) return false;
+    // Where the detail gives lambda_min, a sample unstable between two stable ends was
+    // solved onto another branch of the network (see left_branch). Only lambda_min here:
+    // the moduli are computed once the step is known clean.
+    inside_lambda.push_back(m_opt.detail == SampleDetail::basic ? kNaN : m_fam->stability(sp->p, m_opt.kind, sp->e));
+    if (left_branch(cur, inside_lambda.back(), nxt)) return false;
+    inside.push_back(std::move(*sp));
+    history.push_back(&inside.back());
+  }
+  for (std::size_t k = 0; k < inside.size(); ++k) {
+    add_sample(m_res.families.back(), inside[k], sample(inside[k], *m_fam, inside_lambda[k]));
+  }
+  m_next_sample += inside.size();
+  while (m_next_sample < m_samples.size() && m_dir * (m_samples[m_next_sample] - nxt.tau) <= 1e-14) {
+    record_sample(nxt);
+    ++m_next_sample;
+  }
+  return true;
+}
+
+void Engine::join_simultaneous(const Point& ev, std::vector<TestFunction>& set) const {
+  for (const TestFunction& f : ev.tests) {
+    if (f.kind == EventKind::instability) continue;
+    const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
+    // Joins the event if it reaches zero within simultaneous_tol of tau* along the tangent. A
+    // term held at zero with a rate at round-off (the zero-force contact on a slider's end,
+    // above) reaches nothing: it changes at its own root, if ever.
+    if (!listed && f.has_rate && m_dir * f.rate < -kRoundoffRate &&
+        std::abs(f.value) < m_opt.simultaneous_tol * std::abs(f.rate)) {
+      set.push_back(f);
+    }
+  }
+  // The twin of an end-end contact (A's end against B's end is also B's end against A's end,
+  // with the same distance) changes with it: a slowly moving pair has roots ~1e-16 / rate
+  // apart, which can exceed simultaneous_tol, and one twin alone is a phantom change.
+  for (size_t k = 0, n = set.size(); k < n; ++k) {
+    const TestFunction f = set[k];
+    if (f.kind != EventKind::contact_open && f.kind != EventKind::contact_close) continue;
+    for (const TestFunction& g : ev.tests) {
+      const bool mirrored = g.kind == f.kind && g.key.A == f.key.B && g.key.B == f.key.A &&
+                            g.key.shift.m1 == -f.key.shift.m1 && g.key.shift.m2 == -f.key.shift.m2;
+      const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& h) { return key_of(h) == key_of(g); });
+      const double f_now = matching_value(f, ev.tests);
+      if (mirrored && !listed && std::abs(g.value - f_now) < 1e-12) set.push_back(g);
+    }
+  }
+}
+
+void Engine::sample_before(const Point& cur, const Point& ev) {
+  while (m_next_sample < m_samples.size() && m_dir * (m_samples[m_next_sample] - ev.tau) < 0) {
+    if (const auto sp = solve_at(cur, m_samples[m_next_sample])) {
+      Point lp = light_point(*sp, m_samples[m_next_sample]);
+      relax_rattlers(lp);
+      record_sample(lp);
+    }
+    ++m_next_sample;
+  }
+}
+
+std::optional<Point> Engine::land_pressures(const Point& a, const Point& b) {
+  if (m_opt.kind != PathKind::gamma || b.e.P == a.e.P) return std::nullopt;
+  const double stop = m_opt.stop_pressure;
+  const bool rising = b.e.P > a.e.P;
+  auto crossed_by = [&](double Pt) { return (a.e.P - Pt) * (b.e.P - Pt) < 0 || (b.e.P == Pt); };
+  std::vector<double> targets;
+  for (double Pt : m_p_samples) {
+    if (crossed_by(Pt)) targets.push_back(Pt);
+  }
+  const bool stops = std::isfinite(stop) && crossed_by(stop);
+  if (stops) targets.push_back(stop);
+  std::sort(targets.begin(), targets.end(), [&](double x, double y) { return rising ? x < y : x > y; });
+  targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+  for (double Pt : targets) {
+    if (stops && (rising ? Pt > stop : Pt < stop)) break;
+    double lo = a.tau, hi = b.tau, Plo = a.e.P, Phi = b.e.P;
+    std::optional<Packing> hit;
+    for (int it = 0; it < 60; ++it) {
+      const double m = lo + (Pt - Plo) * (hi - lo) / (Phi - Plo);
+      hit = solve_at(a, m);
+      if (!hit) break;
+      const double Pm = evaluation(*hit).P;
+      if (std::abs(Pm - Pt) <= 1e-12 * Pt) break;
+      if ((Pm - Pt) * (Plo - Pt) > 0) {
+        lo = m;
+        Plo = Pm;
+      } else {
+        hi = m;
+        Phi = Pm;
+      }
+    }
+    if (!hit) continue;
+    Point hp = make_point(*hit);
+    record_sample(hp);
+    m_p_samples.erase(std::remove(m_p_samples.begin(), m_p_samples.end(), Pt), m_p_samples.end());
+    if (stops && Pt == stop) return hp;
+  }
+  return std::nullopt;
+}
+
+PathResult Engine::run(const Packing& start) {
+  std::optional<Point> first = start_point(start);
+  if (!first) return m_res;
+  Point cur = std::move(*first);
+  set_targets(cur);
+  begin_family(cur, -1);
+  while (m_next_sample < m_samples.size() && m_samples[m_next_sample] == cur.tau) {
     record_sample(cur);
-    ++next_sample;
+    ++m_next_sample;
   }
 
   double h = m_opt.max_step;
@@ -1242,9 +1393,9 @@ PathResult Engine::run(const Packing& start) {
     double target = cur.tau + m_dir * h;
     // With rattlers, every sample is a full step: a rattler is relaxed at each accepted state,
     // and a long step would let it hop between pockets of its cage.
-    if (m_fam->floppy().n_rattlers > 0 && next_sample < samples.size() &&
-        m_dir * (target - samples[next_sample]) >= 0) {
-      target = samples[next_sample];
+    if (m_fam->floppy().n_rattlers > 0 && m_next_sample < m_samples.size() &&
+        m_dir * (target - m_samples[m_next_sample]) >= 0) {
+      target = m_samples[m_next_sample];
     }
     if (m_dir * (target - m_opt.tau_end) >= 0) target = m_opt.tau_end;
     if (family_ends_at) target = *std::exchange(family_ends_at, std::nullopt);
@@ -1277,33 +1428,8 @@ PathResult Engine::run(const Packing& start) {
       nxt = make_point(*trial);
       nxt.tau = target;  // the nominal parameter (phi recomputed from L differs in the last bits)
     }
-    // Crossings: valid at cur, invalid at nxt; or a Hermite dip in between (double crossing).
-    // nxt's test functions by key (a sorted vector: a map cost an allocation per test function at
-    // every step); keys are unique, and a repeated one would resolve to its last entry as in a map.
-    std::vector<std::pair<TestKey, const TestFunction*>> at_next;
-    at_next.reserve(nxt.tests.size());
-    for (const TestFunction& f : nxt.tests) at_next.emplace_back(key_of(f), &f);
-    std::stable_sort(at_next.begin(), at_next.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    auto next_of = [&](const TestKey& k) -> const TestFunction* {
-      const auto it = std::upper_bound(at_next.begin(), at_next.end(), k,
-                                       [](const TestKey& x, const auto& e) { return x < e.first; });
-      return it == at_next.begin() || std::prev(it)->first != k ? nullptr : std::prev(it)->second;
-    };
-    std::vector<const TestFunction*> crossed;
-    bool dip = false;
-    for (const TestFunction& f : cur.tests) {
-      const TestFunction* g = next_of(key_of(f));
-      if (g == nullptr) continue;
-      const double eps = crossing_eps(f);
-      if (f.value > -eps && g->value < -eps) {
-        crossed.push_back(&f);
-      } else if (f.has_rate && g->has_rate &&
-                 hermite_dips(f.value + eps, f.rate, g->value + eps, g->rate,
-                              std::abs(nxt.tau - cur.tau)) &&
-                 std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
-        dip = true;
-      }
-    }
+    const Crossings cx = crossings(cur, nxt);
+    const std::vector<const TestFunction*>& crossed = cx.crossed;
     // lambda_min changes sign continuously: a crossing must have been approached (its zero
     // extrapolated to within two steps), else nxt is on another branch of the network (see
     // left_branch: the saddle between mirror minima has lambda_min ~ -lambda_min / 2 of theirs)
@@ -1314,7 +1440,7 @@ PathResult Engine::run(const Packing& start) {
     });
     const bool unapproached = lambda_crossed && !at_fold && lambda_zero_distance(cur) > 2 * std::abs(nxt.tau - cur.tau) &&
                               std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
-    if (unapproached || (crossed.empty() && dip && !at_fold)) {
+    if (unapproached || (crossed.empty() && cx.dip && !at_fold)) {
       reject_step();
       continue;
     }
@@ -1334,55 +1460,10 @@ PathResult Engine::run(const Packing& start) {
         h = m_opt.max_step;
         continue;
       }
-      // Samples in (cur, nxt]: solved on the family, without test functions (the step as a whole
-      // has been checked for events), so that dense samples cost one corrector each; after the
-      // first, each is predicted by extrapolation from the states before it (a 1e-4 step from
-      // its neighbours rather than from cur: the corrector needs one or two iterations).
-      // Each is checked against the true energy: a contact that closes and reopens inside the
-      // step shows up there, and the step is then retried shorter.
-      std::vector<double> taus;
-      for (size_t k = next_sample; k < samples.size() && m_dir * (samples[k] - nxt.tau) <= 1e-14; ++k) {
-        if (std::abs(samples[k] - nxt.tau) > 1e-14) taus.push_back(samples[k]);
-      }
-      std::vector<Sample> dense;
-      std::vector<Point> inside;
-      bool clean = true;
-      if (interpolated_samples(cur, nxt, taus, dense)) {
-        for (Sample& s : dense) m_res.families.back().samples.push_back(std::move(s));
-        next_sample += taus.size();
-        taus.clear();  // nothing left to solve
-      }
-      inside.reserve(taus.size());  // the history points into it
-      std::vector<double> inside_lambda;
-      std::vector<const Point*> history{&cur};
-      for (double tau : taus) {
-        std::optional<Point> sp = solve_sample(history, tau);
-        if (!sp) {
-          clean = false;
-          break;
-        }
-        // Where the detail gives lambda_min, a sample unstable between two stable ends was
-        // solved onto another branch of the network (see left_branch). Only lambda_min here:
-        // the moduli are computed once the step is known clean.
-        inside_lambda.push_back(m_opt.detail == SampleDetail::basic ? kNaN : m_fam->stability(sp->p, m_opt.kind, sp->e));
-        if (left_branch(cur, inside_lambda.back(), nxt)) {
-          clean = false;
-          break;
-        }
-        inside.push_back(std::move(*sp));
-        history.push_back(&inside.back());
-      }
-      if (!clean) {
+      // Samples in (cur, nxt]; a sample that is not clean rejects the step.
+      if (!sample_step(cur, nxt)) {
         reject_step();
         continue;
-      }
-      for (std::size_t k = 0; k < inside.size(); ++k) {
-        add_sample(m_res.families.back(), inside[k], sample(inside[k], *m_fam, inside_lambda[k]));
-      }
-      next_sample += inside.size();
-      while (next_sample < samples.size() && m_dir * (samples[next_sample] - nxt.tau) <= 1e-14) {
-        record_sample(nxt);
-        ++next_sample;
       }
       cur = std::move(nxt);
       m_quiet_cagings = 0;
@@ -1442,41 +1523,8 @@ PathResult Engine::run(const Packing& start) {
       h = m_opt.max_step;
       continue;
     }
-    // Other functions at zero there (e.g. the other contacts of a particle becoming a rattler).
-    for (const TestFunction& f : ev.tests) {
-      if (f.kind == EventKind::instability) continue;
-      const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
-      // Joins the event if it reaches zero within simultaneous_tol of tau* along the tangent. A
-      // term held at zero with a rate at round-off (the zero-force contact on a slider's end,
-      // above) reaches nothing: it changes at its own root, if ever.
-      if (!listed && f.has_rate && m_dir * f.rate < -kRoundoffRate &&
-          std::abs(f.value) < m_opt.simultaneous_tol * std::abs(f.rate)) {
-        set.push_back(f);
-      }
-    }
-    // The twin of an end-end contact (A's end against B's end is also B's end against A's end,
-    // with the same distance) changes with it: a slowly moving pair has roots ~1e-16 / rate
-    // apart, which can exceed simultaneous_tol, and one twin alone is a phantom change.
-    for (size_t k = 0, n = set.size(); k < n; ++k) {
-      const TestFunction f = set[k];
-      if (f.kind != EventKind::contact_open && f.kind != EventKind::contact_close) continue;
-      for (const TestFunction& g : ev.tests) {
-        const bool mirrored = g.kind == f.kind && g.key.A == f.key.B && g.key.B == f.key.A &&
-                              g.key.shift.m1 == -f.key.shift.m1 && g.key.shift.m2 == -f.key.shift.m2;
-        const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& h) { return key_of(h) == key_of(g); });
-        const double f_now = matching_value(f, ev.tests);
-        if (mirrored && !listed && std::abs(g.value - f_now) < 1e-12) set.push_back(g);
-      }
-    }
-    // Samples that fall before the event.
-    while (next_sample < samples.size() && m_dir * (samples[next_sample] - ev.tau) < 0) {
-      if (const auto sp = solve_at(cur, samples[next_sample])) {
-        Point lp = light_point(*sp, samples[next_sample]);
-        relax_rattlers(lp);
-        record_sample(lp);
-      }
-      ++next_sample;
-    }
+    join_simultaneous(ev, set);
+    sample_before(cur, ev);
     // Pressure targets before the event; an event beyond the stop pressure is not reached.
     if (std::optional<Point> hp = land_pressures(cur, ev)) {
       cur = std::move(*hp);
