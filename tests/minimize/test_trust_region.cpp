@@ -52,9 +52,10 @@ TEST(TrustRegion, MinimisesTheRosenbrockFunction) {
 
 // A valley too flat for its energy drop to be seen: f = C + a x - c x^2/2 + k x^4/4 + y^2/2 with
 // a residual force a = 3e-12 and round-off noise of 1e-13 in the value (declared as roundoff),
-// above the whole drop of the descent (~3e-12 over |x| ~ 1.5, at most 3e-13 per step of 0.1). Along the descent the gradient first grows
-// (a + c |x| - k |x|^3), so judging steps by a drop of max |gradient| alone rejects them all and
-// the trust region collapses; the gradient matches the model's, and steps are accepted and grow.
+// above the drop of each step of the descent (~3e-12 over |x| ~ 1.5, at most 3e-13 per step of
+// 0.1). Along the descent the gradient first grows (a + c |x| - k |x|^3), so judging steps by a
+// drop of max |gradient| alone rejects them all and the trust region collapses; the gradient
+// matches the model's, and steps are accepted and grow.
 TEST(TrustRegion, CreepsAlongAValleyWhoseEnergyDropIsBelowTheRoundoff) {
   constexpr double a = 3e-12, c = 1e-13, k = 1e-12, noise = 1e-13;
   int evaluations = 0;

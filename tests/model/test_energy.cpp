@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <limits>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numeric>
 
 #include "support/random_states.hpp"
