@@ -244,7 +244,9 @@ class Engine {
   Root locate(const Point& base, const TestFunction& f, const Point& hi);
   Root locate_root(const Point& base, const TestFunction& f, const Point& hi, std::map<double, Packing>& solved);
   Point locate_fold(const Point& cur, double tau_fail);
-  bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next);
+  /// The change at ev (test functions `set` at their roots) and the state after it; false if the
+  /// path ends there. `slider_loaded`: see EventRecord::slider_loaded.
+  bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next, bool slider_loaded = false);
   bool relax_rattlers(Point& pt);
   /// Relax from `past` (just past a jump change) onto a stable family, which becomes the current
   /// one; false if none is found (message set) or the packing unjammed (m_res.unjammed).
@@ -1022,7 +1024,7 @@ bool Engine::step_off_saddle(Packing& p) const {
   return true;
 }
 
-bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next) {
+bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next, bool slider_loaded) {
   // The roots of the set are within simultaneous_tol, where their order is round-off (it made
   // the name of the same change depend on the steps in 12 columns of the N = 6, R = 2 map): the
   // event is named by the first kind present of contact_open, contact_close, type_change, and a
@@ -1033,6 +1035,7 @@ bool Engine::resolve(const Point& ev, const std::vector<TestFunction>& set, Poin
     if (f.kind != EventKind::instability && (kind == EventKind::instability || f.kind < kind)) kind = f.kind;
   }
   EventRecord rec = event_at(ev, kind);
+  rec.slider_loaded = slider_loaded;
   const double U0 = ev.e.U, S0 = ev.e.Sigma, G0 = linear_G(ev.p, *m_fam);
   const Network old_network = primary_cell_network(m_fam->network(), ev.p);
   bool instability = false;
@@ -1414,13 +1417,20 @@ PathResult Engine::run(const Packing& start) {
     if (trial && correction > 0.5 * predicted_motion + 1e-9) trial.reset();
     Point nxt;
     bool at_fold = false;  // nxt is the last state before a fold of the family
+    bool slider_loaded = false;  // that end is no fold: see EventRecord::slider_loaded
     if (!trial) {
       reject_step();
       // Near a fold (saddle-node) of the family lambda_min^2 is linear in tau: extrapolate from
       // the last two accepted states; if the fold is closer than the failing step, it ends here.
       const double dist = lambda_zero_distance(cur);
-      const bool fold = h < m_opt.min_step || (dist < std::max(2.0 * std::abs(target - cur.tau), 1e-9) && dist < 1e-6);
-      if (!fold) continue;
+      const bool fold_near = dist < std::max(2.0 * std::abs(target - cur.tau), 1e-9) && dist < 1e-6;
+      if (!fold_near && h >= m_opt.min_step) continue;
+      // Steps that fail down to min_step end the family. Where lambda_min, falling, puts its
+      // zero farther than 1e-6 away and the family has a slider, that end is no fold: the force
+      // along the slider's axis (a gauge mode of the frozen network, which Newton cannot remove)
+      // grew past the corrector's tolerance (N = 16, R = 2, P = 1e-5, seed 3, gamma = 0.03323:
+      // lambda_min 6.1e-6, its zero 3e-4 ahead). The jump that follows is the slide.
+      slider_loaded = !fold_near && std::isfinite(dist) && dist > 1e-6 && m_fam->floppy().n_sliders > 0;
       // Locate the fold to locate_tol; events between cur and the fold come first (below).
       nxt = locate_fold(cur, target);
       at_fold = true;
@@ -1473,7 +1483,7 @@ PathResult Engine::run(const Packing& start) {
         const TestFunction inst{EventKind::instability, TermKey{}, 0.0, 0.0, false};
         end_family(cur, static_cast<int>(m_res.events.size()), true);
         Point after;
-        if (!resolve(cur, {inst}, after)) break;
+        if (!resolve(cur, {inst}, after, slider_loaded)) break;
         cur = std::move(after);
         begin_family(cur, static_cast<int>(m_res.events.size()) - 1);
         h = m_opt.max_step;

@@ -79,6 +79,10 @@ struct EventRecord {
   std::vector<TermState> added, removed, retyped;
   Packing before, after;
   int family_before = -1, family_after = -1;
+  /// An instability that is no fold (lambda_min > 0): the force along a slider's axis, a mode
+  /// the frozen network takes for a gauge mode, passed the corrector's tolerance, so the network
+  /// holds no balanced state there; the slider slides in the jump.
+  bool slider_loaded = false;
 };
 
 struct PathResult {

@@ -602,6 +602,22 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
     }
     if (!(checks & check_location)) {
       // location not checked here
+    } else if (ev.slider_loaded) {
+      // An instability that is no fold (EventRecord::slider_loaded): stable there (lambda_min > 0),
+      // and the true energy's force along the axis of one of its sliders is at the corrector's
+      // tolerance (1e-12; at a state of a family it is round-off, ~1e-15).
+      ASSERT_TRUE(trig) << where;
+      EXPECT_GT(trig->value, 0.0) << where << ": lambda_min at a slider's end";
+      const std::vector<Term> tb = active_terms_of(before);
+      const Eigen::VectorXd g = gradient(tb, before.n_dof());
+      double axial = 0;
+      for (int i = 0; i < before.N(); ++i) {
+        if (!fam.floppy().slider[i]) continue;
+        const double th = before.q[before.dof_theta(i)];
+        axial = std::max(axial, std::abs(g[before.dof_x(i)] * std::cos(th) + g[before.dof_y(i)] * std::sin(th)));
+      }
+      EXPECT_GT(axial, 1e-13) << where << ": no slider carries a force along its axis at a slider's end";
+      ++local.bracketed;
     } else if (all_open < kTolLocate) {
       local.max_distance = std::max(local.max_distance, all_open);
       ++local.bracketed;

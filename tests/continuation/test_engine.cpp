@@ -393,6 +393,44 @@ TEST(Engine, ACagingThatIsAJumpChangeIsRelaxedLikeTheOtherJumps) {
   EXPECT_LT(e.dU, 0.0);
 }
 
+// N = 16, R = 2, P = 1e-5, seed 3 (the slow EventsSlow case), followed at fixed pressure to
+// gamma = 0.0331: inside the family entered at the contact closing at gamma = 0.033006. Rod 2 is
+// a slider there: the frozen network takes its axial motion for a gauge mode, while the force
+// along that mode grows with gamma until, near gamma = 0.03323, it passes the corrector's
+// tolerance and every step fails. lambda_min is 6.1e-6 there and its zero extrapolates 3e-4
+// ahead: no fold. The engine recorded that end as a fold, and the event checks failed on it (no
+// zero of lambda_min). It is an instability flagged `slider_loaded` now, which they check by the
+// slider's axial force.
+Packing loaded_slider_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.b7767d44e1472p+2, 0x1.0f27bb2fec56dp-5,
+      {0x1.b967d9922b3fdp+1,  0x1.badd697cc1a2ep-2,  0x1.d344577e43ec4p-2,  0x1.a23c02c487534p+2,  0x1.5de6979b60822p+0,
+       -0x1.26cf787256d3fp+1, 0x1.cd6c9354462f4p+1,  0x1.f7c264624a496p+1,  0x1.e3e9820d0925cp+1,  0x1.5a225dd407f4bp+1,
+       0x1.7082f77e31b83p+2,  -0x1.4055c63f1266bp+1, 0x1.999df3b45b922p-5,  -0x1.423427ecd0294p-2, -0x1.35f72cb024daep+0,
+       0x1.a5aecdd4a1dedp+0,  -0x1.b3db7f0313012p-2, -0x1.4b5ea50904f37p+1, 0x1.b04cc7d06f3dfp+1,  0x1.40ca6bb9d677ap+2,
+       -0x1.405579ddda1b6p+1, 0x1.a765e104fdbc3p-2,  0x1.9fc469b2fd176p+1,  0x1.0a030d44a3794p-1,  0x1.56c98d7ae4e73p+2,
+       0x1.d9b86efe45e74p+0,  -0x1.26ce93abfc2f3p+1, 0x1.871a1a5937fb7p+0,  0x1.21e707cd08190p+2,  -0x1.a7d541c66be95p-1,
+       0x1.4350fcf999064p+2,  0x1.a7d47b0436d6ap+2,  -0x1.5a40cb9e112ddp+1, 0x1.85eb7860ff1dbp+2,  0x1.012a61e93d7aap+2,
+       0x1.c9feb2981716ap+1,  0x1.c1113497e9b31p+0,  0x1.3b83bdbe518fdp+1,  0x1.3d8aa538ff72cp-2,  0x1.f32bad8626d9fp+1,
+       0x1.2f400e3730351p+1,  -0x1.14d79cad99153p+1, 0x1.6511eeacea510p+2,  0x1.54b54fa33b68dp+2,  0x1.bef940be8ee15p-2,
+       0x1.97cfd9b2dfa12p+0,  0x1.e2ef690acd43fp-1,  0x1.3d841e8cc41c8p-2});
+}
+
+TEST(Engine, TheEndOfAFamilyWhereASlidersAxialForcePassesTheToleranceIsNoFold) {
+  const PathResult r = follow_path(loaded_slider_state(), test::path_options(PathKind::pressure, 1e-5, 0.0334, {}, SampleDetail::moduli));
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_FALSE(r.events.empty());
+  const EventRecord& e = r.events.front();
+  EXPECT_EQ(e.kind, EventKind::instability);
+  EXPECT_FALSE(e.point);
+  EXPECT_TRUE(e.slider_loaded);
+  EXPECT_NEAR(e.gamma, 0.033232, 2e-6);
+  test::EventStats st;
+  test::check_records(r, PathKind::pressure, "loaded_slider");
+  test::check_events(r, PathKind::pressure, 1e-5, "loaded_slider", st);
+  st.print("loaded_slider");
+}
+
 // N = 6 disk map (seed 1), column gamma = 0.1925: the jamming-line state. Compressed at fixed gamma,
 // a rattler is caged near phi = 0.858764 and joins the network with three contacts. With short
 // steps the bisection used to stop first where the rattler presses on its cage but is still a
