@@ -412,6 +412,7 @@ enum EventChecks : unsigned {
 struct EventStats {
   int point = 0, jump = 0, instability = 0, unmatched = 0, bracketed = 0;
   int caged = 0;               ///< rattlers caged (located by their contacts touching)
+  int slider_ends = 0;         ///< instabilities flagged slider_loaded (checked by the axial force)
   double max_distance = 0;     ///< max estimated |tau* - tau_before|
   double max_boundary = 0;     ///< max margin of a changed term at a point change
   double max_dU_point = 0;     ///< max |dU| / U at point changes
@@ -430,8 +431,9 @@ struct EventStats {
     std::printf("[ measured ] events %s: %d point, %d jump (%d instabilities)", label.c_str(), point, jump,
                 instability);
     if (checks & check_location) {
-      std::printf(" | location: %d bracketed to %.0e, %d caged rattlers, %d unmatched, max distance to root %.1e",
-                  bracketed, kTolLocate, caged, unmatched, max_distance);
+      std::printf(" | location: %d bracketed to %.0e, %d caged rattlers, %d slider ends, %d unmatched, max distance "
+                  "to root %.1e",
+                  bracketed, kTolLocate, caged, slider_ends, unmatched, max_distance);
     }
     if (checks & check_classification) {
       std::printf(" | point: max boundary margin %.1e, max |dU|/U %.1e, max |dSigma|/G_a %.1e, min |dG|/G_a "
@@ -617,7 +619,7 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
         axial = std::max(axial, std::abs(g[before.dof_x(i)] * std::cos(th) + g[before.dof_y(i)] * std::sin(th)));
       }
       EXPECT_GT(axial, 1e-13) << where << ": no slider carries a force along its axis at a slider's end";
-      ++local.bracketed;
+      ++local.slider_ends;
     } else if (all_open < kTolLocate) {
       local.max_distance = std::max(local.max_distance, all_open);
       ++local.bracketed;
@@ -791,6 +793,7 @@ inline void check_events(const PathResult& r, PathKind kind, double P_t, const s
   st.instability += local.instability;
   st.unmatched += local.unmatched;
   st.caged += local.caged;
+  st.slider_ends += local.slider_ends;
   st.bracketed += local.bracketed;
   st.max_distance = std::max(st.max_distance, local.max_distance);
   st.max_boundary = std::max(st.max_boundary, local.max_boundary);

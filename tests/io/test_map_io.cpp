@@ -1,4 +1,4 @@
-// Tests of read_map_config (src/io/map_io): the range of an explicit phi grid.
+// Tests of src/io/map_io: read_map_config and the range of an explicit phi grid.
 #include "io/map_io.hpp"
 
 #include <gtest/gtest.h>
