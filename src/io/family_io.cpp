@@ -99,6 +99,7 @@ void write_events(const H5::Group& g, const std::vector<EventRecord>& ev, const 
   icolumn("n_added", [](const EventRecord& e) { return static_cast<std::int64_t>(e.added.size()); });
   icolumn("n_removed", [](const EventRecord& e) { return static_cast<std::int64_t>(e.removed.size()); });
   icolumn("n_retyped", [](const EventRecord& e) { return static_cast<std::int64_t>(e.retyped.size()); });
+  icolumn("slider_loaded", [](const EventRecord& e) { return e.slider_loaded ? 1 : 0; });
   // The changed terms themselves, one row each: event, list (0 added, 1 removed, 2 retyped), then
   // the term state A, B, a, m1, m2, interior, end.
   Eigen::Index n_rows = 0;
@@ -193,6 +194,10 @@ void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& 
   for (const std::string& n : names) col.push_back(h5::read_double_dataset(eg, n));
   const auto before = h5::read_int64_dataset(eg, "family_before");
   const auto after = h5::read_int64_dataset(eg, "family_after");
+  // Files written before the dataset existed (checkpoints of an interrupted run) have no
+  // slider_loaded ends.
+  const std::vector<std::int64_t> slider =
+      h5::has_dataset(eg, "slider_loaded") ? h5::read_int64_dataset(eg, "slider_loaded") : std::vector<std::int64_t>();
   const h5::Int64Matrix terms = h5::has_dataset(eg, "terms") ? h5::read_int64_matrix(eg, "terms") : h5::Int64Matrix(0, 9);
   if (terms.rows() > 0 && terms.cols() != 9) throw std::runtime_error("events/terms needs 9 columns in " + h5::describe(eg));
   const H5::Group states = h5::open_group(eg, "states");
@@ -211,6 +216,7 @@ void read_families_and_events(const H5::Group& root, std::vector<FamilyRecord>& 
     }
     e.family_before = static_cast<int>(before.at(k));
     e.family_after = static_cast<int>(after.at(k));
+    e.slider_loaded = !slider.empty() && slider.at(k) != 0;
     if (!h5::has_group(states, std::to_string(k))) {
       events.push_back(std::move(e));
       continue;

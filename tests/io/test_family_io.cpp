@@ -42,6 +42,7 @@ std::vector<EventRecord> events() {
   j.removed = {term(5, 0, -1, -1, 1, true, 0), term(3, 4, 1, 0, 0, true, 0), term(0, 1, 1, 0, 0, false, 1)};
   j.before = j.after = Packing{};
   j.family_before = 1, j.family_after = -1;
+  j.slider_loaded = true;
   return {e, j};
 }
 
@@ -89,6 +90,7 @@ TEST(io_FamilyIo, EventTermsAndStatesSurviveTheRoundTrip) {
     EXPECT_EQ(back[k].retyped, ev[k].retyped) << k;
     EXPECT_EQ(back[k].family_before, ev[k].family_before) << k;
     EXPECT_EQ(back[k].family_after, ev[k].family_after) << k;
+    EXPECT_EQ(back[k].slider_loaded, ev[k].slider_loaded) << k;
   }
   EXPECT_EQ(back[0].before.q, ev[0].before.q);
   EXPECT_EQ(back[0].after.q, ev[0].after.q);
@@ -101,11 +103,33 @@ TEST(io_FamilyIo, EventTermsAndStatesSurviveTheRoundTrip) {
     h5::close_file(f);
   }
   const H5::H5File a = h5::open_file(dir.file("a.h5")), b = h5::open_file(dir.file("b.h5"));
-  for (const char* name : {"events/n_added", "events/n_removed", "events/n_retyped", "events/has_state"}) {
+  for (const char* name :
+       {"events/n_added", "events/n_removed", "events/n_retyped", "events/has_state", "events/slider_loaded"}) {
     EXPECT_EQ(h5::read_int64_dataset(a, name), h5::read_int64_dataset(b, name)) << name;
   }
   EXPECT_EQ(h5::read_int64_dataset(a, "events/n_added"), (std::vector<std::int64_t>{2, 0}));
   EXPECT_EQ(h5::read_int64_dataset(a, "events/n_removed"), (std::vector<std::int64_t>{0, 3}));
+  EXPECT_EQ(h5::read_int64_dataset(a, "events/slider_loaded"), (std::vector<std::int64_t>{0, 1}));
+}
+
+// Files (checkpoints of an interrupted run) written before `slider_loaded` existed are read
+// as having no such ends.
+TEST(io_FamilyIo, EventsWithoutTheSliderLoadedDatasetReadAsNone) {
+  test::ScratchDir dir;
+  const std::vector<char> with_state = {1, 0};
+  {
+    H5::H5File f = h5::create_file(dir.file("a.h5"));
+    write_families_and_events(f, families(), events(), &with_state);
+    h5::open_group(f, "events").unlink("slider_loaded");
+    h5::close_file(f);
+  }
+  std::vector<FamilyRecord> fam;
+  std::vector<EventRecord> back;
+  const H5::H5File f = h5::open_file(dir.file("a.h5"));
+  read_families_and_events(f, fam, back);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_FALSE(back[0].slider_loaded);
+  EXPECT_FALSE(back[1].slider_loaded);
 }
 
 }  // namespace
