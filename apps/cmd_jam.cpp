@@ -1,6 +1,7 @@
 // `phigamma jam`: a packing at a target pressure (or a pressure ladder) from a random seed.
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include <H5Cpp.h>
 
@@ -92,9 +93,12 @@ void add_jam(CLI::App& app, const Context& ctx) {
     out.commit();
     for (const auto& r : results) {
       std::fprintf(stderr, "jam: N = %d R = %g seed = %llu: P = %.6e (target %.3e) phi = %.10f, "
-                   "max force %.2e, %ld steps, %ld FIRE + %ld Newton iterations\n",
+                   "max force %.2e, %ld steps, %ld FIRE + %ld Newton iterations%s\n",
                    o->N, o->R, static_cast<unsigned long long>(o->seed), r.pressure, r.target,
-                   packing_fraction(r.packing), r.max_force, r.steps, r.fire_iterations, r.newton_iterations);
+                   packing_fraction(r.packing), r.max_force, r.steps, r.fire_iterations, r.newton_iterations,
+                   r.rescued_relaxations > 0
+                       ? (", " + std::to_string(r.rescued_relaxations) + " finished by trust region").c_str()
+                       : "");
     }
   });
 }

@@ -15,9 +15,10 @@ PathResult follow_compression(const Packing& start, const EngineOptions& opt, do
     if (!cr.converged) {
       // FIRE can stall in the soft state just past re-jamming (7 columns of the twenty 41 x 101
       // R = 2 P_end maps stopped there): once more with the soft-mode slides, as the last jump
-      // relaxation of a fixed-gamma path does.
+      // relaxation of a fixed-gamma path does, and with the trust-region rescue of failed trials.
       CompressionOptions co = opt.compression();
       co.relax.soft_mode_slides = true;
+      co.trust_region_rescue = true;
       cr = compress_to_pressure(path.final_state, P_rejam, co);
     }
     if (!cr.converged) break;

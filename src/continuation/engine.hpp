@@ -66,10 +66,12 @@ struct EngineOptions {
     return r;
   }
   /// The paper protocol where a path restores P_t or re-jams: its own relaxation (Newton without
-  /// the slow-iteration limit), without the soft-mode slides.
+  /// the slow-iteration limit), without the soft-mode slides and without the trust-region rescue
+  /// (the engine and follow_compression have fallbacks of their own where it fails).
   static CompressionOptions compression() {
     CompressionOptions c;
     c.relax.soft_mode_slides = false;
+    c.trust_region_rescue = false;
     return c;
   }
   /// Dense or sparse Hessian solves and eigenvalues (automatic: sparse above kDenseDofLimit).

@@ -38,8 +38,25 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
     if (!rr.converged) res.message = rr.message;
     return rr.converged;
   };
+  // Where FIRE has failed on the start or on more trials than the protocol discards, trust-region
+  // Newton from where FIRE stopped (relax_trust_region: not the paper's dynamics, so it runs only
+  // where the compression used to fail).
+  auto trust_region_rescue = [&](Packing& p, double& P) {
+    if (!opt.trust_region_rescue) return false;
+    const RelaxResult rr = relax_trust_region(p, opt.relax);
+    res.newton_iterations += rr.newton_iterations;
+    if (!rr.converged) {
+      res.message += "; then " + rr.message;
+      return false;
+    }
+    ++res.rescued_relaxations;
+    res.max_force = rr.max_force;
+    res.message.clear();
+    P = rr.jammed ? pressure_of(p) : 0.0;
+    return true;
+  };
   double P_cur = 0;
-  if (!relax_and_measure(cur, P_cur)) {
+  if (!relax_and_measure(cur, P_cur) && !trust_region_rescue(cur, P_cur)) {
     res.packing = cur;
     return res;
   }
@@ -86,12 +103,24 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
       res.packing = cur;
       return res;
     }
-    if (!ok) {
-      if (res.failed_relaxations >= opt.max_failed_relaxations) {
-        res.packing = cur;
-        res.pressure = P_cur;
-        return res;
-      }
+    if (!ok && res.max_force < 1e-4 * P_trial && on_far_side(P_trial) && std::abs(P_trial - P_t) > 0.1 * P_t) {
+      // FIRE did not finish, but the forces balance to 1e-4 of the trial's pressure, which is
+      // beyond the target by more than 10 %: finishing the relaxation would move P far less, so
+      // this is an overshoot, halved like one (not kept as `far`: it is no minimum) and not
+      // counted as a failure. (N = 64, R = 1.5, P0 = 1e-7: trials past jamming stall at max
+      // force ~2e-13 with P = 2 P_t, and three of them ended the compression.)
+      ++res.stalled_overshoots;
+      res.message.clear();
+      step *= 0.5;
+      ++res.halvings;
+      continue;
+    }
+    if (!ok && res.failed_relaxations >= opt.max_failed_relaxations && !trust_region_rescue(trial, P_trial)) {
+      res.packing = cur;
+      res.pressure = P_cur;
+      return res;
+    }
+    if (!ok && res.failed_relaxations < opt.max_failed_relaxations) {
       ++res.failed_relaxations;
       res.message.clear();
       step *= 0.5;

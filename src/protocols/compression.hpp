@@ -16,9 +16,12 @@ struct CompressionOptions {
   double pressure_tol = 1e-5;   ///< stop at |P - P_t| / P_t < pressure_tol (paper: 1e-5)
   long max_steps = 1'000'000;   ///< compression trials before giving up
   /// A trial whose relaxation fails (FIRE stalls in a very soft state just short of or past
-  /// jamming) is discarded like an overshoot, the step halved; the compression fails at the
-  /// (max_failed_relaxations + 1)-th such trial.
+  /// jamming) is discarded like an overshoot, the step halved. From the
+  /// (max_failed_relaxations + 1)-th such trial on, trust-region Newton (relax_trust_region)
+  /// finishes the relaxation from where FIRE stopped (if trust_region_rescue), and the
+  /// compression fails where it cannot.
   int max_failed_relaxations = 3;
+  bool trust_region_rescue = true;
   /// Where halving reaches Delta phi / phi < 1e-15 with every trial on the far side of the target
   /// (the family ends in a fold before P_t: past it the packing unjams, or jumps to another
   /// family), the protocol goes on from the last far-side state in the other direction, at most
@@ -35,6 +38,12 @@ struct CompressionResult {
   long steps = 0;            ///< compression trials (accepted + rejected)
   long halvings = 0;         ///< overshoots and failed relaxations (step halved)
   int failed_relaxations = 0;  ///< trials discarded because their relaxation failed
+  /// trials kept, past max_failed_relaxations, because trust-region Newton finished the
+  /// relaxation that FIRE had failed (the compression failed there before)
+  int rescued_relaxations = 0;
+  /// unfinished trials taken as overshoots: FIRE stalled with forces balanced to 1e-4 of a
+  /// pressure more than 10 % beyond the target
+  int stalled_overshoots = 0;
   int turns = 0;               ///< reversals of the direction (see CompressionOptions::max_turns)
   long fire_iterations = 0;
   long newton_iterations = 0;

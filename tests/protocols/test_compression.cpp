@@ -78,6 +78,7 @@ TEST(Compression, DiscardsATrialWhoseRelaxationFailsAndHalvesTheStep) {
   o.relax.fire.max_iterations = 30;
   o.dphi_over_phi = 1e-2;
   o.max_failed_relaxations = 0;
+  o.trust_region_rescue = false;
   const CompressionResult strict = compress_to_pressure(start.packing, 1e-3, o);
   EXPECT_FALSE(strict.converged);
   EXPECT_NE(strict.message.find("FIRE did not converge"), std::string::npos) << strict.message;
@@ -92,6 +93,55 @@ TEST(Compression, DiscardsATrialWhoseRelaxationFailsAndHalvesTheStep) {
   EXPECT_LT(std::abs(lenient.pressure - 1e-3), 1e-5 * 1e-3);
   EXPECT_LT(test::max_residual(lenient.packing), 1e-13);
   EXPECT_NEAR(pressure_of(lenient.packing), lenient.pressure, 1e-12 * lenient.pressure);
+}
+
+// Past max_failed_relaxations, a trial whose FIRE fails is finished by trust-region Newton
+// instead of ending the compression (the N = 64, R = 1.5 compressions that stalled at P0 =
+// 1e-7). The same FIRE budget of 30 iterations as above, and no trial may be discarded.
+TEST(Compression, FinishesAFailedRelaxationByTrustRegionOnceNoTrialMayBeDiscarded) {
+  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
+  ASSERT_TRUE(start.converged) << start.message;
+  CompressionOptions o;
+  o.relax.fire.max_iterations = 30;
+  o.dphi_over_phi = 1e-2;
+  o.max_failed_relaxations = 0;
+  const CompressionResult c = compress_to_pressure(start.packing, 1e-3, o);
+  ASSERT_TRUE(c.converged) << c.message;
+  EXPECT_EQ(c.failed_relaxations, 0);
+  EXPECT_GE(c.rescued_relaxations, 1);
+  EXPECT_TRUE(c.message.empty()) << c.message;
+  EXPECT_LT(std::abs(c.pressure - 1e-3), 1e-5 * 1e-3);
+  EXPECT_LT(test::max_residual(c.packing), 1e-13);
+  EXPECT_NEAR(pressure_of(c.packing), c.pressure, 1e-12 * c.pressure);
+}
+
+// A trial that FIRE cannot finish but whose forces already balance, to 1e-4 of a pressure more
+// than 10 % beyond the target, is an overshoot (halved, not counted as a failure); the trials
+// short of the target that FIRE cannot finish are finished by the trust region. Made to happen
+// on every trial by a FIRE tolerance it cannot reach (1e-30, no Newton), with no trial that may
+// be discarded: the N = 64, R = 1.5 compressions that stalled so at P0 = 1e-7 in both ways.
+TEST(Compression, TakesAStalledTrialFarBeyondTheTargetAsAnOvershoot) {
+  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
+  ASSERT_TRUE(start.converged) << start.message;
+  CompressionOptions o;
+  o.relax.use_newton = false;
+  o.relax.fire.force_tol = 1e-30;
+  o.relax.fire.max_iterations = 20000;
+  o.dphi_over_phi = 1e-2;
+  o.max_failed_relaxations = 0;
+  const CompressionResult c = compress_to_pressure(start.packing, 1e-3, o);
+  ASSERT_TRUE(c.converged) << c.message;
+  EXPECT_EQ(c.failed_relaxations, 0);
+  EXPECT_GE(c.stalled_overshoots, 1);
+  EXPECT_GE(c.rescued_relaxations, 1);
+  EXPECT_GE(c.halvings, c.stalled_overshoots);
+  EXPECT_LT(std::abs(c.pressure - 1e-3), 1e-5 * 1e-3);
+  EXPECT_LT(test::max_residual(c.packing), 1e-13);
+  EXPECT_NEAR(pressure_of(c.packing), c.pressure, 1e-12 * c.pressure);
+  o.trust_region_rescue = false;
+  const CompressionResult without = compress_to_pressure(start.packing, 1e-3, o);
+  EXPECT_FALSE(without.converged);
+  EXPECT_NE(without.message.find("FIRE did not converge"), std::string::npos) << without.message;
 }
 
 // A state whose family ends just below it: N = 16, R = 2 at P = 1.0002e-3, where the compression
