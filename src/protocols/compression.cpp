@@ -15,6 +15,10 @@
 namespace phigamma {
 namespace {
 constexpr double kSmallestStep = 1e-15;  ///< Delta phi / phi below which the step is not halved further
+/// An unfinished trial is an overshoot if max |force| < kStalledBalance P and P is more than
+/// kStalledPastTarget P_t past the target (CompressionOptions::max_failed_relaxations).
+constexpr double kStalledBalance = 1e-4;
+constexpr double kStalledPastTarget = 0.1;
 }  // namespace
 
 double pressure_of(const Packing& p) {
@@ -103,7 +107,8 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
       res.packing = cur;
       return res;
     }
-    if (!ok && res.max_force < 1e-4 * P_trial && on_far_side(P_trial) && std::abs(P_trial - P_t) > 0.1 * P_t) {
+    if (!ok && res.max_force < kStalledBalance * P_trial && on_far_side(P_trial) &&
+        std::abs(P_trial - P_t) > kStalledPastTarget * P_t) {
       // FIRE did not finish, but the forces balance to 1e-4 of the trial's pressure, which is
       // beyond the target by more than 10 %: finishing the relaxation would move P far less, so
       // this is an overshoot, halved like one (not kept as `far`: it is no minimum) and not

@@ -16,7 +16,9 @@ struct CompressionOptions {
   double pressure_tol = 1e-5;   ///< stop at |P - P_t| / P_t < pressure_tol (paper: 1e-5)
   long max_steps = 1'000'000;   ///< compression trials before giving up
   /// A trial whose relaxation fails (FIRE stalls in a very soft state just short of or past
-  /// jamming) is discarded like an overshoot, the step halved. From the
+  /// jamming) is discarded like an overshoot, the step halved (and not counted as a failure if
+  /// its forces balance to 1e-4 of a pressure more than 10 % past the target: an overshoot all
+  /// the same, CompressionResult::stalled_overshoots). From the
   /// (max_failed_relaxations + 1)-th such trial on, trust-region Newton (relax_trust_region)
   /// finishes the relaxation from where FIRE stopped (if trust_region_rescue), and the
   /// compression fails where it cannot.
@@ -38,8 +40,8 @@ struct CompressionResult {
   long steps = 0;            ///< compression trials (accepted + rejected)
   long halvings = 0;         ///< overshoots and failed relaxations (step halved)
   int failed_relaxations = 0;  ///< trials discarded because their relaxation failed
-  /// trials kept, past max_failed_relaxations, because trust-region Newton finished the
-  /// relaxation that FIRE had failed (the compression failed there before)
+  /// relaxations FIRE failed that trust-region Newton finished (of the start, or of trials past
+  /// max_failed_relaxations: the compression failed there before)
   int rescued_relaxations = 0;
   /// unfinished trials taken as overshoots: FIRE stalled with forces balanced to 1e-4 of a
   /// pressure more than 10 % beyond the target
