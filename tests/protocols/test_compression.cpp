@@ -66,80 +66,81 @@ TEST(Compression, CirculoLinesReachLowPressureAlongASoftValleyN6R2Seed7) {
   test::expect_valid_compression(6, 2.0, 1e-7, 7);
 }
 
+// The trials of the tests below: N = 6, R = 2, seed 3 compressed from 1e-5 to 1e-3 in steps of
+// Delta phi / phi = 1e-2, with no trial that may be discarded.
+const Packing& soft_trials_start() {
+  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
+  EXPECT_TRUE(start.converged) << start.message;
+  return start.packing;
+}
+
+CompressionOptions soft_trials_options() {
+  CompressionOptions o;
+  o.dphi_over_phi = 1e-2;
+  o.max_failed_relaxations = 0;
+  return o;
+}
+
+/// c reached P_t within the protocol's tolerance at round-off force balance.
+void expect_at_target(const CompressionResult& c, double P_t) {
+  ASSERT_TRUE(c.converged) << c.message;
+  EXPECT_TRUE(c.message.empty()) << c.message;
+  EXPECT_LT(std::abs(c.pressure - P_t), 1e-5 * P_t);
+  EXPECT_LT(test::max_residual(c.packing), 1e-13);
+  EXPECT_NEAR(pressure_of(c.packing), c.pressure, 1e-12 * c.pressure);
+}
+
 // A trial whose relaxation fails is discarded like an overshoot (step halved), up to
 // max_failed_relaxations times. Made to happen here by a FIRE budget of 30 iterations, which the
 // larger trials of this run (N = 6, R = 2, seed 3, 1e-5 -> 1e-3 in steps of 1e-2) exceed and the
 // halved ones do not. (N = 64, R = 2 at P = 1e-7: seeds 11 and 19 of the counting ensemble jam
 // this way; their compressions failed at a trial just short of jamming, P ~ 0.9 P_t.)
 TEST(Compression, DiscardsATrialWhoseRelaxationFailsAndHalvesTheStep) {
-  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
-  ASSERT_TRUE(start.converged) << start.message;
-  CompressionOptions o;
+  CompressionOptions o = soft_trials_options();
   o.relax.fire.max_iterations = 30;
-  o.dphi_over_phi = 1e-2;
-  o.max_failed_relaxations = 0;
   o.trust_region_rescue = false;
-  const CompressionResult strict = compress_to_pressure(start.packing, 1e-3, o);
+  const CompressionResult strict = compress_to_pressure(soft_trials_start(), 1e-3, o);
   EXPECT_FALSE(strict.converged);
   EXPECT_NE(strict.message.find("FIRE did not converge"), std::string::npos) << strict.message;
   EXPECT_EQ(strict.failed_relaxations, 0);
   o.max_failed_relaxations = 3;
-  const CompressionResult lenient = compress_to_pressure(start.packing, 1e-3, o);
-  ASSERT_TRUE(lenient.converged) << lenient.message;
+  const CompressionResult lenient = compress_to_pressure(soft_trials_start(), 1e-3, o);
+  expect_at_target(lenient, 1e-3);
   EXPECT_GE(lenient.failed_relaxations, 1);
   EXPECT_LE(lenient.failed_relaxations, 3);
   EXPECT_GE(lenient.halvings, lenient.failed_relaxations);
-  EXPECT_TRUE(lenient.message.empty()) << lenient.message;
-  EXPECT_LT(std::abs(lenient.pressure - 1e-3), 1e-5 * 1e-3);
-  EXPECT_LT(test::max_residual(lenient.packing), 1e-13);
-  EXPECT_NEAR(pressure_of(lenient.packing), lenient.pressure, 1e-12 * lenient.pressure);
 }
 
 // Past max_failed_relaxations, a trial whose FIRE fails is finished by trust-region Newton
 // instead of ending the compression (the N = 64, R = 1.5 compressions that stalled at P0 =
 // 1e-7). The same FIRE budget of 30 iterations as above, and no trial may be discarded.
 TEST(Compression, FinishesAFailedRelaxationByTrustRegionOnceNoTrialMayBeDiscarded) {
-  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
-  ASSERT_TRUE(start.converged) << start.message;
-  CompressionOptions o;
+  CompressionOptions o = soft_trials_options();
   o.relax.fire.max_iterations = 30;
-  o.dphi_over_phi = 1e-2;
-  o.max_failed_relaxations = 0;
-  const CompressionResult c = compress_to_pressure(start.packing, 1e-3, o);
-  ASSERT_TRUE(c.converged) << c.message;
+  const CompressionResult c = compress_to_pressure(soft_trials_start(), 1e-3, o);
+  expect_at_target(c, 1e-3);
   EXPECT_EQ(c.failed_relaxations, 0);
   EXPECT_GE(c.rescued_relaxations, 1);
-  EXPECT_TRUE(c.message.empty()) << c.message;
-  EXPECT_LT(std::abs(c.pressure - 1e-3), 1e-5 * 1e-3);
-  EXPECT_LT(test::max_residual(c.packing), 1e-13);
-  EXPECT_NEAR(pressure_of(c.packing), c.pressure, 1e-12 * c.pressure);
 }
 
 // A trial that FIRE cannot finish but whose forces already balance, to 1e-4 of a pressure more
 // than 10 % beyond the target, is an overshoot (halved, not counted as a failure); the trials
 // short of the target that FIRE cannot finish are finished by the trust region. Made to happen
-// on every trial by a FIRE tolerance it cannot reach (1e-30, no Newton), with no trial that may
-// be discarded: the N = 64, R = 1.5 compressions that stalled so at P0 = 1e-7 in both ways.
+// on every trial by a FIRE tolerance it cannot reach (1e-30, no Newton): the N = 64, R = 1.5
+// compressions that stalled so at P0 = 1e-7 in both ways.
 TEST(Compression, TakesAStalledTrialFarBeyondTheTargetAsAnOvershoot) {
-  const CompressionResult& start = test::jammed(6, 2.0, 1e-5, 3);
-  ASSERT_TRUE(start.converged) << start.message;
-  CompressionOptions o;
+  CompressionOptions o = soft_trials_options();
   o.relax.use_newton = false;
   o.relax.fire.force_tol = 1e-30;
   o.relax.fire.max_iterations = 20000;
-  o.dphi_over_phi = 1e-2;
-  o.max_failed_relaxations = 0;
-  const CompressionResult c = compress_to_pressure(start.packing, 1e-3, o);
-  ASSERT_TRUE(c.converged) << c.message;
+  const CompressionResult c = compress_to_pressure(soft_trials_start(), 1e-3, o);
+  expect_at_target(c, 1e-3);
   EXPECT_EQ(c.failed_relaxations, 0);
   EXPECT_GE(c.stalled_overshoots, 1);
   EXPECT_GE(c.rescued_relaxations, 1);
   EXPECT_GE(c.halvings, c.stalled_overshoots);
-  EXPECT_LT(std::abs(c.pressure - 1e-3), 1e-5 * 1e-3);
-  EXPECT_LT(test::max_residual(c.packing), 1e-13);
-  EXPECT_NEAR(pressure_of(c.packing), c.pressure, 1e-12 * c.pressure);
   o.trust_region_rescue = false;
-  const CompressionResult without = compress_to_pressure(start.packing, 1e-3, o);
+  const CompressionResult without = compress_to_pressure(soft_trials_start(), 1e-3, o);
   EXPECT_FALSE(without.converged);
   EXPECT_NE(without.message.find("FIRE did not converge"), std::string::npos) << without.message;
 }
