@@ -1430,7 +1430,7 @@ PathResult Engine::run(const Packing& start) {
       // along the slider's axis (a gauge mode of the frozen network, which Newton cannot remove)
       // grew past the corrector's tolerance (N = 16, R = 2, P = 1e-5, seed 3, gamma = 0.03323:
       // lambda_min 6.1e-6, its zero 3e-4 ahead). The jump that follows is the slide.
-      slider_loaded = !fold_near && std::isfinite(dist) && dist > 1e-6 && m_fam->floppy().n_sliders > 0;
+      slider_loaded = std::isfinite(dist) && dist > 1e-6 && m_fam->floppy().n_sliders > 0;
       // Locate the fold to locate_tol; events between cur and the fold come first (below).
       nxt = locate_fold(cur, target);
       at_fold = true;

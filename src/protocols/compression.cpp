@@ -107,30 +107,27 @@ CompressionResult compress_to_pressure(const Packing& start, double P_t, const C
       res.packing = cur;
       return res;
     }
-    if (!ok && res.max_force < kStalledBalance * P_trial && on_far_side(P_trial) &&
-        std::abs(P_trial - P_t) > kStalledPastTarget * P_t) {
-      // FIRE did not finish, but the forces balance to 1e-4 of the trial's pressure, which is
-      // beyond the target by more than 10 %: finishing the relaxation would move P far less, so
-      // this is an overshoot, halved like one (not kept as `far`: it is no minimum) and not
-      // counted as a failure. (N = 64, R = 1.5, P0 = 1e-7: trials past jamming stall at max
-      // force ~2e-13 with P = 2 P_t, and three of them ended the compression.)
-      ++res.stalled_overshoots;
-      res.message.clear();
-      step *= 0.5;
-      ++res.halvings;
-      continue;
-    }
-    if (!ok && res.failed_relaxations >= opt.max_failed_relaxations && !trust_region_rescue(trial, P_trial)) {
-      res.packing = cur;
-      res.pressure = P_cur;
-      return res;
-    }
-    if (!ok && res.failed_relaxations < opt.max_failed_relaxations) {
-      ++res.failed_relaxations;
-      res.message.clear();
-      step *= 0.5;
-      ++res.halvings;
-      continue;
+    if (!ok) {
+      // FIRE did not finish. If the forces already balance to 1e-4 of the trial's pressure, which
+      // is beyond the target by more than 10 %, finishing the relaxation would move P far less:
+      // an overshoot, halved like one (not kept as `far`: it is no minimum) and not counted as a
+      // failure. (N = 64, R = 1.5, P0 = 1e-7: trials past jamming stall at max force ~2e-13 with
+      // P = 2 P_t, and three of them ended the compression.) Else the trial is discarded while
+      // the protocol allows it, then finished by trust region, or the compression fails.
+      const bool stalled_overshoot = res.max_force < kStalledBalance * P_trial && on_far_side(P_trial) &&
+                                     std::abs(P_trial - P_t) > kStalledPastTarget * P_t;
+      if (stalled_overshoot || res.failed_relaxations < opt.max_failed_relaxations) {
+        ++(stalled_overshoot ? res.stalled_overshoots : res.failed_relaxations);
+        res.message.clear();
+        step *= 0.5;
+        ++res.halvings;
+        continue;
+      }
+      if (!trust_region_rescue(trial, P_trial)) {
+        res.packing = cur;
+        res.pressure = P_cur;
+        return res;
+      }
     }
     if (on_far_side(P_trial) && std::abs(P_trial - P_t) >= opt.pressure_tol * P_t) {
       far = Trial{std::move(trial), P_trial, res.max_force};
