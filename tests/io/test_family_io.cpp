@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "io/h5_util.hpp"
 #include "io/scratch.hpp"
 #include "support/random_states.hpp"
@@ -63,6 +66,12 @@ std::vector<FamilyRecord> families() {
   return {f, g};
 }
 
+/// What read_families_and_events gives back of the file at `path`.
+void read_back(const std::string& path, std::vector<FamilyRecord>& fam, std::vector<EventRecord>& ev) {
+  const H5::H5File f = h5::open_file(path);
+  read_families_and_events(f, fam, ev);
+}
+
 TEST(io_FamilyIo, EventTermsAndStatesSurviveTheRoundTrip) {
   test::ScratchDir dir;
   const std::vector<EventRecord> ev = events();
@@ -74,10 +83,7 @@ TEST(io_FamilyIo, EventTermsAndStatesSurviveTheRoundTrip) {
   }
   std::vector<FamilyRecord> fam;
   std::vector<EventRecord> back;
-  {
-    const H5::H5File f = h5::open_file(dir.file("a.h5"));
-    read_families_and_events(f, fam, back);
-  }
+  read_back(dir.file("a.h5"), fam, back);
   ASSERT_EQ(fam.size(), 2u);
   EXPECT_EQ(fam[1].signature, "n6:b");
   ASSERT_EQ(back.size(), ev.size());
@@ -125,8 +131,7 @@ TEST(io_FamilyIo, EventsWithoutTheSliderLoadedDatasetReadAsNone) {
   }
   std::vector<FamilyRecord> fam;
   std::vector<EventRecord> back;
-  const H5::H5File f = h5::open_file(dir.file("a.h5"));
-  read_families_and_events(f, fam, back);
+  read_back(dir.file("a.h5"), fam, back);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_FALSE(back[0].slider_loaded);
   EXPECT_FALSE(back[1].slider_loaded);
