@@ -42,6 +42,7 @@ DenseObjective dense_objective(const Packing& p, NeighbourList& nl) {
     const auto terms = active_terms(work, nl.pairs(work), true);
     e.value = energy(terms);
     e.roundoff = energy_roundoff(terms, work.box.L);
+    e.gradient_roundoff = gradient_roundoff(terms, work.box.L);
     e.gradient = gradient(terms, work.n_dof());
     e.hessian = hessian_dense(terms, work.n_dof());
   };

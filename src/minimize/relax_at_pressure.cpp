@@ -200,6 +200,7 @@ DenseObjective enthalpy_objective(std::shared_ptr<Enthalpy> h, double P_t) {
     const int n = h->n();
     const std::vector<Term>& terms = h->terms();
     out.roundoff = energy_roundoff(terms, work.box.L);
+    out.gradient_roundoff = gradient_roundoff(terms, work.box.L);
     out.hessian = dense_enthalpy_hessian(terms, n, h->scale(), affine_derivatives(terms, n), 4.0 * P_t * work.box.area());
   };
 }

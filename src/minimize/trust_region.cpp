@@ -129,9 +129,13 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
         // at the trial point is the model's (to a tenth of the gradient): then the model holds
         // and the radius may grow, which lets a state creep along a valley too flat for its
         // energy drop to be seen (a slider under a residual force of 3e-12 at curvature 2e-12).
+        // "The model's" allows for the round-off of both gradients: where the force left is at
+        // that floor (N = 64: a slider pushed by 2.4e-14 against a contact 1e-8 away, gradients
+        // carrying ~5e-14), a mismatch of a tenth of the gradient is round-off alone.
         const Eigen::VectorXd model_gradient = gr + Hr * pr;
         const double mismatch = (B.transpose() * trial.gradient - model_gradient).norm();
-        const bool model_holds = mismatch <= 0.1 * gr.norm();
+        const bool model_holds =
+            mismatch <= 0.1 * gr.norm() + e.gradient_roundoff + trial.gradient_roundoff;
         accept = actual >= -noise && (trial.gradient.cwiseAbs().maxCoeff() < res.max_gradient || model_holds);
         rho = !accept ? 0.0 : model_holds ? 1.0 : 0.5;
       }

@@ -18,6 +18,8 @@ struct DenseEvaluation {
   /// Round-off of value, where it is larger than eps |value| (a sum of springs whose lengths carry
   /// round-off); 0 if not known.
   double roundoff = 0;
+  /// Round-off of |gradient| (Euclidean norm), 0 if not known.
+  double gradient_roundoff = 0;
 };
 using DenseObjective = std::function<void(const Eigen::VectorXd& x, DenseEvaluation& out)>;
 
@@ -50,7 +52,8 @@ struct TrustRegionResult {
 /// the value drops by at least a tenth of the model's prediction, or, where the prediction is
 /// below the round-off of the value (64 times the larger of eps |value| and the objective's
 /// DenseEvaluation::roundoff), when max |gradient| drops or the gradient at the trial point is the
-/// model's to a tenth (then the radius may grow as well). `gauge` holds orthonormal columns
+/// model's to a tenth, plus the round-off of the two gradients (DenseEvaluation::gradient_roundoff;
+/// then the radius may grow as well). `gauge` holds orthonormal columns
 /// of exact zero modes (e.g. translations) along which nothing moves; it may have no columns.
 TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd& x, const Eigen::MatrixXd& gauge,
                                         const TrustRegionOptions& opt = {});

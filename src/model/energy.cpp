@@ -35,6 +35,12 @@ double energy_roundoff(const std::vector<Term>& terms, double L) {
   return std::numeric_limits<double>::epsilon() * e;
 }
 
+double gradient_roundoff(const std::vector<Term>& terms, double L) {
+  double s = 0;
+  for (const Term& t : terms) s += (t.d2V * t.d2V) * t.g.grad.squaredNorm();
+  return std::numeric_limits<double>::epsilon() * L * std::sqrt(s);
+}
+
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof) {
   Eigen::VectorXd g;
   gradient(terms, n_dof, g);

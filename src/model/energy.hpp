@@ -16,6 +16,10 @@ double energy(const std::vector<Term>& terms);
 /// error of ~eps L, so each V one of ~|V'| eps L, far above eps U when the overlaps are small
 /// (V ~ delta^2, V' ~ delta: at U = 5e-11, N = 6, ~1e-21 against eps U = 1e-26).
 double energy_roundoff(const std::vector<Term>& terms, double L);
+/// The round-off of |gradient(terms)| (Euclidean norm) for the same reason: the error ~V'' eps L
+/// of each V' along dr/dq, summed in quadrature over the terms. Near force balance it is the floor
+/// of the gradient (N = 64, L = 11.7: ~5e-14, against a force tolerance of 1e-14 per component).
+double gradient_roundoff(const std::vector<Term>& terms, double L);
 /// dU/dq (length n_dof): minus the forces and torques.
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof);
 /// The same into g (resized to n_dof; no allocation when it already has that size).

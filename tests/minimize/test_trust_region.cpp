@@ -1,7 +1,10 @@
 // Tests of src/minimize/trust_region.cpp on functions whose minima are known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -78,6 +81,49 @@ TEST(TrustRegion, CreepsAlongAValleyWhoseEnergyDropIsBelowTheRoundoff) {
   EXPECT_NEAR(v[1], 0.0, 1e-14);
   EXPECT_LT(r.iterations, 100);
   std::printf("[ measured ] flat valley: x = %.9f in %d iterations (%d evaluations)\n", x, r.iterations, evaluations);
+}
+
+// Round-off-like noise in [-1, 1], a deterministic function of (a, b, i).
+double hashed_noise(double a, double b, int i) {
+  std::uint64_t h = std::bit_cast<std::uint64_t>(a) ^ (std::bit_cast<std::uint64_t>(b) * 0x9E3779B97F4A7C15ULL) ^
+                    (static_cast<std::uint64_t>(i) << 32);
+  h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ULL;  // splitmix64 finaliser
+  h = (h ^ (h >> 27)) * 0x94D049BB133111EBULL;
+  h ^= h >> 31;
+  return 2.0 * static_cast<double>(h >> 11) / 9007199254740992.0 - 1.0;
+}
+
+// A slider against a wall, with a gradient whose round-off is as large as its force (N = 64,
+// R = 1.5, seed 28 at P = 4e-8: an axial force of 2.4e-14 pushes one capsule along its parallel
+// neighbour towards a contact 1e-8 away, and the gradient carries ~5e-14 of round-off):
+// f = -s x0 + (x0 - w)^2 / 2 for x0 > w, plus sum of x_i^2 / 2 over 59 stiff coordinates, with
+// s = 3e-14, w = 1e-8, and noise of up to 2e-15 in each gradient component. The energy drop of
+// the steps that reach the wall (< s w) is far below the value's round-off, so the steps are
+// judged by the gradient; max |gradient| is the slider's force, which does not drop along the
+// slide, and the gradient differs from the model's by the noise. Without the declared gradient
+// round-off every step but those the noise happens to favour is rejected, and the iterate never
+// reaches the wall.
+TEST(TrustRegion, SlidesToAWallUnderAForceAtTheGradientRoundoff) {
+  constexpr int n = 60;
+  constexpr double s = 3e-14, w = 1e-8, noise = 2e-15;
+  const DenseObjective f = [&](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    const double x0 = v[0], past = std::max(0.0, x0 - w);
+    e.value = 1e-13 - s * x0 + 0.5 * past * past + 0.5 * v.tail(n - 1).squaredNorm();
+    e.roundoff = 1e-20;
+    e.gradient = v;
+    e.gradient[0] = -s + past;
+    for (int i = 0; i < n; ++i) e.gradient[i] += noise * hashed_noise(x0, v[i], i);
+    e.gradient_roundoff = noise * std::sqrt(static_cast<double>(n));
+    e.hessian = Eigen::MatrixXd::Identity(n, n);
+    e.hessian(0, 0) = x0 > w ? 1.0 : 0.0;
+  };
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(n));
+  ASSERT_TRUE(r.converged) << r.message << " at x0 = " << v[0];
+  EXPECT_NEAR(v[0], w + s, 1e-14);  // at the wall, pressed into it by s
+  EXPECT_LT(v.tail(n - 1).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT(r.iterations, 300);
+  std::printf("[ measured ] slider at the gradient round-off: %d iterations\n", r.iterations);
 }
 
 // Above max_size it neither evaluates nor moves, and says why.

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 
+#include "support/jammed_packings.hpp"
 #include "support/random_states.hpp"
 
 namespace phigamma {
@@ -183,6 +184,32 @@ TEST(EnergyRoundoff, BoundsTheSpreadOfTheEnergyOverTranslations) {
                 std::numeric_limits<double>::epsilon() * U0);
     EXPECT_GT(spread, 1e3 * std::numeric_limits<double>::epsilon() * U0) << "R " << R;
     EXPECT_LT(spread, 16 * bound) << "R " << R;
+  }
+}
+
+// The gradient is invariant under translation too, so its spread over translated copies of a
+// jammed packing is its round-off, which gradient_roundoff must cover without overstating it by
+// orders of magnitude (the trust region takes a gradient within it of the model's as the model's).
+TEST(GradientRoundoff, BoundsTheSpreadOfTheGradientOverTranslations) {
+  for (double R : {1.0, 1.5}) {
+    const CompressionResult& j = test::jammed(16, R, 1e-4, 1);
+    ASSERT_TRUE(j.converged) << j.message;
+    const Packing& p = j.packing;
+    const auto terms = fresh_terms(p);
+    const Eigen::VectorXd g0 = gradient(terms, p.n_dof());
+    double spread = 0;
+    for (int k = 1; k <= 200; ++k) {
+      Packing t = p;
+      const Eigen::Vector2d shift(0.0137 * k, -0.0071 * k);
+      for (int i = 0; i < p.N(); ++i) t.set_centre(i, p.centre(i) + shift);
+      spread = std::max(spread, (gradient(fresh_terms(t, false), p.n_dof()) - g0).norm());
+    }
+    const double bound = gradient_roundoff(terms, p.box.L);
+    std::printf("[ measured ] R %.1f: %zu terms, |g| %.2e, spread %.2e, gradient_roundoff %.2e\n", R, terms.size(),
+                g0.norm(), spread, bound);
+    EXPECT_GT(spread, 0.0) << "R " << R;
+    EXPECT_LT(spread, 2 * bound) << "R " << R;
+    EXPECT_GT(spread, 0.05 * bound) << "R " << R;
   }
 }
 
