@@ -17,8 +17,8 @@ double energy(const std::vector<Term>& terms);
 /// (V ~ delta^2, V' ~ delta: at U = 5e-11, N = 6, ~1e-21 against eps U = 1e-26).
 double energy_roundoff(const std::vector<Term>& terms, double L);
 /// The round-off of |gradient(terms)| (Euclidean norm) for the same reason: the error ~V'' eps L
-/// of each V' along dr/dq, summed in quadrature over the terms. Near force balance it is the floor
-/// of the gradient (N = 64, L = 11.7: ~5e-14, against a force tolerance of 1e-14 per component).
+/// of each V' along dr/dq, summed in quadrature over the terms: the floor of |gradient| near force
+/// balance (N = 64, R = 1.5, L = 11.7: ~3e-14; a force tolerance of 1e-14 is per component).
 double gradient_roundoff(const std::vector<Term>& terms, double L);
 /// dU/dq (length n_dof): minus the forces and torques.
 Eigen::VectorXd gradient(const std::vector<Term>& terms, int n_dof);
