@@ -108,7 +108,14 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
       res.message = "no convergence within " + std::to_string(opt.max_iterations) + " trust-region iterations";
       return res;
     }
-    const Eigen::VectorXd c = model_step(lam, es.eigenvectors().transpose() * gr, radius, opt.negative_tol * lmax);
+    // The gradient's components along the modes, with those below their share of its round-off
+    // set to zero: a step does not chase round-off (along a soft mode it would move far for it).
+    Eigen::VectorXd gt = es.eigenvectors().transpose() * gr;
+    const double mode_noise = e.gradient_roundoff / std::sqrt(static_cast<double>(gt.size()));
+    for (Eigen::Index i = 0; i < gt.size(); ++i) {
+      if (std::abs(gt[i]) < mode_noise) gt[i] = 0;
+    }
+    const Eigen::VectorXd c = model_step(lam, gt, radius, opt.negative_tol * lmax);
     const Eigen::VectorXd pr = es.eigenvectors() * c;
     const double predicted = -(gr.dot(pr) + 0.5 * pr.dot(Hr * pr));
     const double step = pr.norm();

@@ -53,7 +53,9 @@ struct TrustRegionResult {
 /// below the round-off of the value (64 times the larger of eps |value| and the objective's
 /// DenseEvaluation::roundoff), when max |gradient| drops or the gradient at the trial point is the
 /// model's to a tenth, plus the round-off of the two gradients (DenseEvaluation::gradient_roundoff;
-/// then the radius may grow as well). `gauge` holds orthonormal columns
+/// then the radius may grow as well). The model step ignores the gradient's components along the
+/// Hessian's modes that are below their share of its round-off (gradient_roundoff / sqrt(n)): it
+/// does not push rattlers and soft modes around with round-off. `gauge` holds orthonormal columns
 /// of exact zero modes (e.g. translations) along which nothing moves; it may have no columns.
 TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd& x, const Eigen::MatrixXd& gauge,
                                         const TrustRegionOptions& opt = {});

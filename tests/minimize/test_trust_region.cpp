@@ -126,6 +126,43 @@ TEST(TrustRegion, SlidesToAWallUnderAForceAtTheGradientRoundoff) {
   std::printf("[ measured ] slider at the gradient round-off: %d iterations\n", r.iterations);
 }
 
+// A slider far from its wall, in a packing with rattlers (N = 64, R = 1.5, seeds 17 and 62: a
+// capsule pushed along its axis by 1.5e-14 slides ~1e-3 to its wall, among seven rattlers, with
+// a gradient whose round-off is ~3e-14): f = -s x0 + (x0 - w)^2 / 2 past the wall w = 1e-4, ten
+// rattler coordinates free within +-1e-9 of their place and held by springs of stiffness 1
+// beyond, and 49 stiff coordinates of curvature 1, with noise of up to 2e-15 in each gradient
+// component. The slider's force is the only component above the round-off. The rattlers' modes
+// are as flat as the slider's, so a step that follows the noise moves each rattler about as far
+// as the slider: a slide longer than ~1e-9 drives them into their cages and is rejected.
+TEST(TrustRegion, DoesNotChaseTheGradientRoundoffAlongZeroModes) {
+  constexpr int n = 60, n_rattlers = 10;
+  constexpr double s = 1.5e-14, w = 1e-4, cage = 1e-9, noise = 2e-15;
+  const DenseObjective f = [&](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    const double x0 = v[0], past = std::max(0.0, x0 - w);
+    e.value = 1e-13 - s * x0 + 0.5 * past * past;
+    e.gradient.resize(n);
+    e.hessian = Eigen::MatrixXd::Zero(n, n);
+    e.gradient[0] = -s + past;
+    e.hessian(0, 0) = x0 > w ? 1.0 : 0.0;
+    for (int i = 1; i < n; ++i) {
+      const bool rattler = i <= n_rattlers;
+      const double out = rattler ? std::copysign(std::max(0.0, std::abs(v[i]) - cage), v[i]) : v[i];
+      e.value += 0.5 * out * out;
+      e.gradient[i] = out;
+      e.hessian(i, i) = out != 0 || !rattler ? 1.0 : 0.0;
+    }
+    for (int i = 0; i < n; ++i) e.gradient[i] += noise * hashed_noise(x0, v[i], i);
+    e.roundoff = 1e-20;
+    e.gradient_roundoff = noise * std::sqrt(static_cast<double>(n));
+  };
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  const TrustRegionResult r = trust_region_minimize(f, v, no_gauge(n));
+  ASSERT_TRUE(r.converged) << r.message << " at x0 = " << v[0];
+  EXPECT_NEAR(v[0], w + s, 1e-14);  // at the wall
+  EXPECT_LT(r.iterations, 300);
+  std::printf("[ measured ] slider far from its wall among rattlers: %d iterations\n", r.iterations);
+}
+
 // Above max_size it neither evaluates nor moves, and says why.
 TEST(TrustRegion, RefusesAProblemAboveItsSizeLimit) {
   int calls = 0;
