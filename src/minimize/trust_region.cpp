@@ -109,7 +109,8 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
       return res;
     }
     // The gradient's components along the modes, with those below their share of its round-off
-    // set to zero: a step does not chase round-off (along a soft mode it would move far for it).
+    // set to zero: a step does not chase round-off. (Along the zero modes of rattlers, as flat as
+    // a slider's axis, it would move as far as the slider, into their cages.)
     Eigen::VectorXd gt = es.eigenvectors().transpose() * gr;
     const double mode_noise = e.gradient_roundoff / std::sqrt(static_cast<double>(gt.size()));
     for (Eigen::Index i = 0; i < gt.size(); ++i) {
@@ -138,7 +139,7 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
         // energy drop to be seen (a slider under a residual force of 3e-12 at curvature 2e-12).
         // "The model's" allows for the round-off of both gradients: where the force left is at
         // that floor (N = 64: a slider pushed by 2.4e-14 against a contact 1e-8 away, gradients
-        // carrying ~5e-14), a mismatch of a tenth of the gradient is round-off alone.
+        // carrying ~3e-14), a mismatch of a tenth of the gradient is round-off alone.
         const Eigen::VectorXd model_gradient = gr + Hr * pr;
         const double mismatch = (B.transpose() * trial.gradient - model_gradient).norm();
         const bool model_holds =

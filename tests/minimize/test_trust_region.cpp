@@ -95,7 +95,7 @@ double hashed_noise(double a, double b, int i) {
 
 // A slider against a wall, with a gradient whose round-off is as large as its force (N = 64,
 // R = 1.5, seed 28 at P = 4e-8: an axial force of 2.4e-14 pushes one capsule along its parallel
-// neighbour towards a contact 1e-8 away, and the gradient carries ~5e-14 of round-off):
+// neighbour towards a contact 1e-8 away, and the gradient carries ~3e-14 of round-off):
 // f = -s x0 + (x0 - w)^2 / 2 for x0 > w, plus sum of x_i^2 / 2 over 59 stiff coordinates, with
 // s = 3e-14, w = 1e-8, and noise of up to 2e-15 in each gradient component. The energy drop of
 // the steps that reach the wall (< s w) is far below the value's round-off, so the steps are
@@ -127,7 +127,7 @@ TEST(TrustRegion, SlidesToAWallUnderAForceAtTheGradientRoundoff) {
 }
 
 // A slider far from its wall, in a packing with rattlers (N = 64, R = 1.5, seeds 17 and 62: a
-// capsule pushed along its axis by 1.5e-14 slides ~1e-3 to its wall, among seven rattlers, with
+// capsule pushed along its axis by 1.5e-14 slides ~1e-3 to its wall, among rattlers, with
 // a gradient whose round-off is ~3e-14): f = -s x0 + (x0 - w)^2 / 2 past the wall w = 1e-4, ten
 // rattler coordinates free within +-1e-9 of their place and held by springs of stiffness 1
 // beyond, and 49 stiff coordinates of curvature 1, with noise of up to 2e-15 in each gradient
