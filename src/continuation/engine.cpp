@@ -1425,12 +1425,17 @@ PathResult Engine::run(const Packing& start) {
       const double dist = lambda_zero_distance(cur);
       const bool fold_near = dist < std::max(2.0 * std::abs(target - cur.tau), 1e-9) && dist < 1e-6;
       if (!fold_near && h >= m_opt.min_step) continue;
-      // Steps that fail down to min_step end the family. Where lambda_min, falling, puts its
-      // zero farther than 1e-6 away and the family has a slider, that end is no fold: the force
-      // along the slider's axis (a gauge mode of the frozen network, which Newton cannot remove)
-      // grew past the corrector's tolerance (N = 16, R = 2, P = 1e-5, seed 3, gamma = 0.03323:
-      // lambda_min 6.1e-6, its zero 3e-4 ahead). The jump that follows is the slide.
-      slider_loaded = std::isfinite(dist) && dist > 1e-6 && m_fam->floppy().n_sliders > 0;
+      // Steps that fail down to min_step end the family. Where lambda_min > 0 puts its zero
+      // farther than 1e-6 away, or does not fall at all over the last step (dist infinite), and
+      // the family has a slider, that end is no fold: the force along the slider's axis (a gauge
+      // mode of the frozen network, which Newton cannot remove) grew past the corrector's
+      // tolerance (N = 16, R = 2, P = 1e-5, seed 3, gamma = 0.03323: lambda_min 6.1e-6, its zero
+      // 3e-4 ahead). The jump that follows is the slide. Over the last steps before such an end,
+      // ~1e-12 long, lambda_min can as well rise by round-off as fall (the same path after a
+      // slide that moved the rod differently, gamma = 0.03326). Without a previous accepted
+      // state of the family nothing is known of its fall, and the end is taken for a fold.
+      slider_loaded = std::isfinite(m_prev_lambda) && instability_value(cur) > 0 && dist > 1e-6 &&
+                      m_fam->floppy().n_sliders > 0;
       // Locate the fold to locate_tol; events between cur and the fold come first (below).
       nxt = locate_fold(cur, target);
       at_fold = true;
