@@ -200,9 +200,7 @@ DenseObjective enthalpy_objective(std::shared_ptr<Enthalpy> h, double P_t) {
     const int n = h->n();
     const std::vector<Term>& terms = h->terms();
     out.roundoff = energy_roundoff(terms, work.box.L);
-    // No gradient_roundoff here (2026-12-25): with it, the trust region changes an N = 16, R = 2
-    // fixed-pressure path (EventsSlow pressure_N16_R200_P1em05, seed 3 then has an instability
-    // whose test function cannot be evaluated 1e-8 before it). Kept as before until understood.
+    out.gradient_roundoff = gradient_roundoff(terms, work.box.L);
     out.hessian = dense_enthalpy_hessian(terms, n, h->scale(), affine_derivatives(terms, n), 4.0 * P_t * work.box.area());
   };
 }
