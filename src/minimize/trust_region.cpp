@@ -120,7 +120,12 @@ TrustRegionResult trust_region_minimize(const DenseObjective& f, Eigen::VectorXd
     const Eigen::VectorXd pr = es.eigenvectors() * c;
     const double predicted = -(gr.dot(pr) + 0.5 * pr.dot(Hr * pr));
     const double step = pr.norm();
-    const Eigen::VectorXd xt = x + B * pr;
+    // The step is formed on its own and then added: `x + B * pr` would accumulate the product
+    // into a copy of x, rounding every partial sum at the size of the coordinates. At N = 128
+    // (coordinates ~16, 381 columns of B) that put up to 7 ulps (2.5e-14) of error on the trial
+    // coordinates, a gradient error of ~2e-13, and the trust region could not finish a slide.
+    const Eigen::VectorXd dx = B * pr;
+    const Eigen::VectorXd xt = x + dx;
     f(xt, trial);
     bool accept = false;
     double rho = 0;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "minimize/trust_region.hpp"
 
@@ -161,6 +162,44 @@ TEST(TrustRegion, DoesNotChaseTheGradientRoundoffAlongZeroModes) {
   EXPECT_NEAR(v[0], w + s, 1e-14);  // at the wall
   EXPECT_LT(r.iterations, 300);
   std::printf("[ measured ] slider far from its wall among rattlers: %d iterations\n", r.iterations);
+}
+
+// The trial point is the current point plus the step, rounded once. f = |P (x - x*)|^2 / 2 on
+// n = 384 coordinates near 16 (an N = 128 box), P the projector off the two translations (the
+// gauge), x* - x0 a step of norm 1e-4 orthogonal to them: the Newton step from x0 is x* - x0, and
+// its reduced form must not be summed into x0 column by column. That rounds every partial sum at
+// the size of the coordinates: the trial point was off x* by up to 7 ulps (N = 128, R = 1.5,
+// seed 4, whose trust region could then not finish a slide at the gradient's round-off).
+TEST(TrustRegion, TakesItsTrialPointAsTheCurrentPointPlusTheStepRoundedOnce) {
+  constexpr int n = 384;
+  Eigen::MatrixXd gauge = Eigen::MatrixXd::Zero(n, 2);
+  for (int i = 0; i < n / 2; ++i) {
+    gauge(2 * i, 0) = gauge(2 * i + 1, 1) = 1 / std::sqrt(n / 2.0);
+  }
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) - gauge * gauge.transpose();
+  Eigen::VectorXd x0(n), d(n);
+  for (int i = 0; i < n; ++i) {
+    x0[i] = 16.0 + std::ldexp(static_cast<double>((i * 7919) % 1024), -10);  // in [16, 17)
+    d[i] = hashed_noise(0.0, 1.0, i);
+  }
+  d = P * d;
+  d *= 1e-4 / d.norm();
+  const Eigen::VectorXd x_star = x0 + d;
+  std::vector<Eigen::VectorXd> evaluated;
+  const DenseObjective f = [&](const Eigen::VectorXd& v, DenseEvaluation& e) {
+    evaluated.push_back(v);
+    const Eigen::VectorXd r = P * (v - x_star);
+    e.value = 0.5 * r.squaredNorm();
+    e.gradient = r;
+    e.hessian = P;
+  };
+  Eigen::VectorXd v = x0;
+  trust_region_minimize(f, v, gauge);
+  ASSERT_GE(evaluated.size(), 2u);
+  const double ulp = std::ldexp(1.0, -48);  // of the coordinates in [16, 32)
+  const double off = (evaluated[1] - x_star).cwiseAbs().maxCoeff();
+  std::printf("[ measured ] first trial point off the minimum by %.2g ulp (max over %d coordinates)\n", off / ulp, n);
+  EXPECT_LE(off, ulp);
 }
 
 // Above max_size it neither evaluates nor moves, and says why.
