@@ -291,6 +291,23 @@ class Engine {
            instability_value(cur) > 0 && instability_value(nxt) > 0 &&
            std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
   }
+  /// Is the event state ev past the boundary of a test function that is not in its event set (by
+  /// more than 100x its crossing tolerance: a zero-force contact flickers by round-off)? Then
+  /// that function crossed twice inside the step (cur, nxt] - out and back in, seen at neither
+  /// end - and its first root, earlier than the event, went unseen (the line of the N = 6, R = 2
+  /// map of seed 3, 21 x 41 grid: a 1e-2 step from gamma = 0.472861 crossed 24 functions; three
+  /// contacts of the network opened and closed again inside it, so the event located at 0.477990
+  /// was a state with three springs in tension, max |force| 1.4e-7 at P0 = 1e-7, past a
+  /// contact_open at 0.476956 and a jump at 0.477221). The step is retried shorter, down to 1e3
+  /// locate_tol, as for left_branch.
+  bool passed_unseen_root(const Point& cur, const Point& ev, const std::vector<TestFunction>& set,
+                          const Point& nxt) const {
+    if (std::abs(nxt.tau - cur.tau) <= 1e3 * m_opt.locate_tol) return false;
+    return std::any_of(ev.tests.begin(), ev.tests.end(), [&](const TestFunction& f) {
+      if (f.kind == EventKind::instability || f.value >= -100 * crossing_eps(f)) return false;
+      return std::none_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
+    });
+  }
 
   EngineOptions m_opt;
   std::optional<FrozenNetwork> m_fam;
@@ -1539,6 +1556,10 @@ PathResult Engine::run(const Packing& start) {
       continue;
     }
     join_simultaneous(ev, set);
+    if (!at_fold && passed_unseen_root(cur, ev, set, nxt)) {
+      reject_step();
+      continue;
+    }
     sample_before(cur, ev);
     // Pressure targets before the event; an event beyond the stop pressure is not reached.
     if (std::optional<Point> hp = land_pressures(cur, ev)) {

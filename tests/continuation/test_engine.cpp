@@ -561,5 +561,36 @@ TEST(Engine, AnEventIsLocatedInsideTheStepThatCrossedIt) {
   EXPECT_TRUE(sampled) << "no sample at gamma = 0.0375";
 }
 
+// N = 6, R = 2 map of seed 3 (21 x 41 grid), its jamming line at P0 = 1e-7: the state after the
+// contact_open at gamma = 0.472861. One step of 1e-2 from here crosses 24 test functions, and
+// three contacts of the network open and close again inside it: the event the step located
+// (a contact_close at 0.477990) was a state with three springs in tension (max |force| 1.4e-7,
+// P 9 % above P0), past a contact_open at 0.476956 and a jump at 0.477221 that went unseen.
+Packing double_crossing_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.1018d8fd2d4a3p+2, 0x1.e435ba39c2685p-2,
+      {0x1.149cbe1d4dea6p+1, 0x1.bcc177150a4e8p-2, 0x1.1212fd9a00091p-1, 0x1.1e4d5e17a4521p+2,
+       0x1.098ea185f8673p+1, -0x1.4d9af3b7cdbccp+1, 0x1.725bb5c2b437fp+1, 0x1.0678d8eed32b2p+1,
+       0x1.f9c81be59ec0bp+1, 0x1.31b90186ef5eap+2, 0x1.d32c41d5cbba4p+1, -0x1.4d9af83acaebep+1,
+       0x1.93df00d6d20f8p-1, 0x1.0403c9c87b6dfp+0, -0x1.4d9af41018471p+1, 0x1.2e98fe0d622f7p-2,
+       -0x1.10a129ada9176p+0, -0x1.338b4f333512fp+1});
+}
+
+TEST(Engine, AStepWhoseEventStateIsPastAnotherBoundaryIsRetriedShorter) {
+  const PathResult r = follow_path(double_crossing_state(),
+                                   test::path_options(PathKind::pressure, 1e-7, 0.483, {0.483}, SampleDetail::basic));
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_GE(r.events.size(), 2u);
+  EXPECT_EQ(r.events[0].kind, EventKind::contact_open);
+  EXPECT_TRUE(r.events[0].point);
+  EXPECT_NEAR(r.events[0].gamma, 0.476956146, 1e-8);
+  EXPECT_EQ(r.events[1].kind, EventKind::contact_open);
+  EXPECT_FALSE(r.events[1].point);
+  EXPECT_NEAR(r.events[1].gamma, 0.477220853, 1e-8);
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, "double_crossing", st, test::check_balance);
+  st.print("double_crossing");
+}
+
 }  // namespace
 }  // namespace phigamma
