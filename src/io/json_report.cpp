@@ -2,6 +2,8 @@
 #include "io/json_report.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace phigamma {
 namespace {
@@ -44,6 +46,7 @@ nlohmann::ordered_json to_json(const ModulusReport& r, double step) {
   j["G_affine"] = number(r.G_affine);
   j["G_nonaffine"] = number(r.G_nonaffine);
   j["B"] = number(r.B);
+  j["dP_dgamma"] = number(r.dP_dgamma);
   j["P"] = number(r.P);
   j["contacts"] = r.count.contacts;
   j["rattlers"] = r.count.rattlers;
@@ -56,7 +59,18 @@ nlohmann::ordered_json to_json(const ModulusReport& r, double step) {
   j["Sigma"] = number(r.Sigma);
   j["min_eigenvalue"] = number(r.min_eigenvalue);
   j["max_residual"] = number(r.max_residual);
-  if (!r.numeric_valid) j["note"] = "G_numeric: " + r.numeric_message;
+  j["rattler_force"] = number(r.rattler_force);
+  std::string note;
+  if (!r.numeric_valid) note = "G_numeric: " + r.numeric_message;
+  if (r.force_on_rattlers()) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "particles counted as rattlers carry force (up to %.3g, largest contact force %.3g): not a stable "
+                  "state; G, B and the counts are of the network without them",
+                  r.rattler_force, r.max_contact_force);
+    note += (note.empty() ? "" : "; ") + std::string(buf);
+  }
+  if (!note.empty()) j["note"] = note;
   return j;
 }
 
