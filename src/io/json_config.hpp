@@ -1,9 +1,12 @@
 // Run recipes in JSON (maps/*.json, ensemble configs): parse, refuse unknown keys, typed lookups.
 #pragma once
 
+#include <cstdint>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -17,11 +20,19 @@ class JsonConfig {
   JsonConfig(const std::string& path, std::string what, const std::set<std::string>& known);
 
   /// The value of `key`, or `fallback` if it is absent or null; throws if it has the wrong type.
+  /// An integer key takes only an integer in its type's range (nlohmann would truncate 6.5 to 6).
   template <class T>
   T get(const char* key, T fallback) const {
     if (!m_json.contains(key) || m_json[key].is_null()) return fallback;
+    const nlohmann::json& v = m_json[key];
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (!v.is_number_integer()) throw std::runtime_error(m_what + ": '" + key + "' must be an integer");
+      const bool in_range = v.is_number_unsigned() ? std::in_range<T>(v.get<std::uint64_t>())
+                                                   : std::in_range<T>(v.get<std::int64_t>());
+      if (!in_range) throw std::runtime_error(m_what + ": '" + key + "' is out of range");
+    }
     try {
-      return m_json[key].get<T>();
+      return v.get<T>();
     } catch (const nlohmann::json::exception&) {
       throw std::runtime_error(m_what + ": '" + key + "' has the wrong type");
     }

@@ -251,7 +251,12 @@ TEST(EnsembleCommand, BadConfigGivesOneErrorLine) {
       {R"({"N": 16, "seeds": 4})", "unknown key 'seeds'"},
       {R"({"N": 15})", "N must be even"},
       {R"({"P0": 1e-2, "P_max": 1e-3})", "need 0 < P0 < P_max"},
-      {R"({"n_seeds": "many"})", "'n_seeds' has the wrong type"},
+      {R"({"n_seeds": "many"})", "'n_seeds' must be an integer"},
+      {R"({"N": 16.5})", "'N' must be an integer"},
+      {R"({"n_seeds": 1e12})", "'n_seeds' must be an integer"},
+      {R"({"n_seeds": 10000000000})", "'n_seeds' is out of range"},
+      {R"({"seed_first": -1})", "'seed_first' is out of range"},
+      {R"({"P0": "small"})", "'P0' has the wrong type"},
       {R"({"N": 16)", "not valid JSON"},
   };
   int i = 0;

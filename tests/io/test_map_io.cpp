@@ -34,5 +34,25 @@ TEST(io_MapConfig, RejectsAPhiOutsideItsRangeOrInTheWrongOrder) {
             std::string::npos);
 }
 
+// Integer keys take integers only: nlohmann's get<int> truncates 6.5 to 6 and wraps 2^32 + 6.
+TEST(io_MapConfig, RejectsANonIntegerOrOutOfRangeIntegerKey) {
+  const test::ScratchDir dir;
+  auto error_of = [&](const std::string& json) {
+    const std::string path = dir.file("map.json");
+    test::write_text(path, json);
+    return test::runtime_error_of([&] { read_map_config(path); });
+  };
+  EXPECT_NE(error_of(R"({"N": 6.5})").find("'N' must be an integer"), std::string::npos);
+  EXPECT_NE(error_of(R"({"n_phi": "41"})").find("'n_phi' must be an integer"), std::string::npos);
+  EXPECT_NE(error_of(R"({"N": 4294967302})").find("'N' is out of range"), std::string::npos);
+  EXPECT_NE(error_of(R"({"seed": -3})").find("'seed' is out of range"), std::string::npos);
+  EXPECT_NE(error_of(R"({"R": "2"})").find("'R' has the wrong type"), std::string::npos);
+  const std::string path = dir.file("map.json");
+  test::write_text(path, R"({"N": 8, "seed": 18446744073709551615, "R": 1})");
+  const MapConfig c = read_map_config(path);
+  EXPECT_EQ(c.N, 8);
+  EXPECT_EQ(c.seed, 18446744073709551615u);
+}
+
 }  // namespace
 }  // namespace phigamma
