@@ -2,6 +2,7 @@
 #include "io/packing_io.hpp"
 
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -100,6 +101,18 @@ Packing read_packing(const H5::Group& g, const std::string& where) {
     validate(p);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error("invalid packing in " + at + ": " + e.what());
+  }
+  // Ranges a packing of this program never leaves, checked on input only: lattice shifts are ints
+  // (|gamma| ~ 2^31 overflows them; gamma and gamma + 1 are the same lattice), the number of
+  // images of a pair grows as (range / L)^2 without bound in a box too small for its particles, and
+  // positions ~1e300 lose every digit of the separations.
+  auto out_of_range = [&](const std::string& what) { throw std::runtime_error("invalid packing in " + at + ": " + what); };
+  if (std::abs(p.box.gamma) > 1e6) out_of_range("|gamma| must be <= 1e6 (gamma and gamma + 1 are the same lattice)");
+  if (const double phi = packing_fraction(p); phi > 2) {
+    out_of_range("packing fraction " + std::to_string(phi) + " > 2: the box is too small for its particles");
+  }
+  for (int i = 0; i < N; ++i) {
+    if (std::abs(x[i]) > 1e6 * p.box.L || std::abs(y[i]) > 1e6 * p.box.L) out_of_range("positions must lie within 1e6 L of the origin");
   }
   return p;
 }

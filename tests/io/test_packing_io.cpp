@@ -239,6 +239,25 @@ TEST_F(io_PackingFile, FixedLengthShapeStringIsAccepted) {
   expect_identical(p, sample(6, 1.5));
 }
 
+// Input out of the ranges the program works in: one error, not a wrong number (|gamma| ~ 2^31
+// overflowed the lattice shifts) or a search over millions of images (a box of side 1e-3).
+TEST_F(io_PackingFile, StrainBoxOrPositionsOutOfRangeAreRefused) {
+  damage([](H5::Group& g) { h5::write_double_attribute(g, "gamma", 2147483647.0); });
+  EXPECT_TRUE(contains(read_error(), "|gamma| must be <= 1e6"));
+  damage([](H5::Group& g) {
+    h5::write_double_attribute(g, "gamma", 0.25);
+    h5::write_double_attribute(g, "L", 1e-3);
+  });
+  EXPECT_TRUE(contains(read_error(), "the box is too small for its particles"));
+  damage([](H5::Group& g) {
+    h5::write_double_attribute(g, "L", 5.0);
+    Eigen::VectorXd x = h5::read_double_dataset(g, "x");
+    x[1] = 1e300;
+    h5::write_double_dataset(g, "x", x);
+  });
+  EXPECT_TRUE(contains(read_error(), "positions must lie within 1e6 L"));
+}
+
 TEST_F(io_PackingFile, NonFiniteCoordinateIsRefused) {
   damage([](H5::Group& g) {
     Eigen::VectorXd y = h5::read_double_dataset(g, "y");
