@@ -13,7 +13,7 @@ double r_gamma(const Term& t) {
 double pressure(const std::vector<Term>& terms, const Box& box) {
   double s = 0;
   for (const Term& t : terms) s += t.dV * t.g.n.dot(t.d);
-  return -s / (2.0 * box.area());
+  return s == 0 ? 0.0 : -s / (2.0 * box.area());  // no contact: P = +0, not -0
 }
 
 double shear_stress(const std::vector<Term>& terms, const Box& box) {
