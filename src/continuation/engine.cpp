@@ -52,6 +52,10 @@ using TestKey = std::pair<int, TermKey>;
 TestKey key_of(const TestFunction& f) {
   return {static_cast<int>(f.kind), f.kind == EventKind::instability ? TermKey{} : f.key};
 }
+/// Whether a test function of f's key is in the event set.
+bool listed_in(const TestFunction& f, const std::vector<TestFunction>& set) {
+  return std::any_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
+}
 
 /// Tolerance below which a test function counts as crossed (round-off of distances ~1e-15).
 constexpr double kInstabilityEps = 1e-12;
@@ -288,8 +292,11 @@ class Engine {
   /// -2.5e-7 against +5e-7). The step is then retried shorter. NaN (not computed) is not.
   bool left_branch(const Point& cur, double lam, const Point& nxt) const {
     return lam < -kInstabilityEps &&
-           instability_value(cur) > 0 && instability_value(nxt) > 0 &&
-           std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
+           instability_value(cur) > 0 && instability_value(nxt) > 0 && retriable(cur, nxt);
+  }
+  /// A step that may still be retried shorter when it looks wrong: longer than 1e3 locate_tol.
+  bool retriable(const Point& cur, const Point& nxt) const {
+    return std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
   }
   /// Is the event state ev past the boundary of a test function that is not in its event set (by
   /// more than 100x its crossing tolerance: a zero-force contact flickers by round-off)? Then
@@ -302,10 +309,10 @@ class Engine {
   /// locate_tol, as for left_branch.
   bool passed_unseen_root(const Point& cur, const Point& ev, const std::vector<TestFunction>& set,
                           const Point& nxt) const {
-    if (std::abs(nxt.tau - cur.tau) <= 1e3 * m_opt.locate_tol) return false;
+    if (!retriable(cur, nxt)) return false;
     return std::any_of(ev.tests.begin(), ev.tests.end(), [&](const TestFunction& f) {
       if (f.kind == EventKind::instability || f.value >= -100 * crossing_eps(f)) return false;
-      return std::none_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
+      return !listed_in(f, set);
     });
   }
 
@@ -1253,7 +1260,7 @@ Engine::Crossings Engine::crossings(const Point& cur, const Point& nxt) const {
     } else if (f.has_rate && g->has_rate &&
                hermite_dips(f.value + eps, f.rate, g->value + eps, g->rate,
                             std::abs(nxt.tau - cur.tau)) &&
-               std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol) {
+               retriable(cur, nxt)) {
       out.dip = true;
     }
   }
@@ -1300,7 +1307,7 @@ bool Engine::sample_step(const Point& cur, const Point& nxt) {
 void Engine::join_simultaneous(const Point& ev, std::vector<TestFunction>& set) const {
   for (const TestFunction& f : ev.tests) {
     if (f.kind == EventKind::instability) continue;
-    const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& g) { return key_of(g) == key_of(f); });
+    const bool listed = listed_in(f, set);
     // Joins the event if it reaches zero within simultaneous_tol of tau* along the tangent. A
     // term held at zero with a rate at round-off (the zero-force contact on a slider's end,
     // above) reaches nothing: it changes at its own root, if ever.
@@ -1318,7 +1325,7 @@ void Engine::join_simultaneous(const Point& ev, std::vector<TestFunction>& set) 
     for (const TestFunction& g : ev.tests) {
       const bool mirrored = g.kind == f.kind && g.key.A == f.key.B && g.key.B == f.key.A &&
                             g.key.shift.m1 == -f.key.shift.m1 && g.key.shift.m2 == -f.key.shift.m2;
-      const bool listed = std::any_of(set.begin(), set.end(), [&](const TestFunction& h) { return key_of(h) == key_of(g); });
+      const bool listed = listed_in(g, set);
       const double f_now = matching_value(f, ev.tests);
       if (mirrored && !listed && std::abs(g.value - f_now) < 1e-12) set.push_back(g);
     }
@@ -1471,7 +1478,7 @@ PathResult Engine::run(const Packing& start) {
       return f->kind == EventKind::instability;
     });
     const bool unapproached = lambda_crossed && !at_fold && lambda_zero_distance(cur) > 2 * std::abs(nxt.tau - cur.tau) &&
-                              std::abs(nxt.tau - cur.tau) > 1e3 * m_opt.locate_tol;
+                              retriable(cur, nxt);
     if (unapproached || (crossed.empty() && cx.dip && !at_fold)) {
       reject_step();
       continue;
