@@ -2,12 +2,16 @@
 #include "minimize/fire.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace phigamma {
+namespace {
 
-FireResult fire_minimize(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_mass,
-                         const FireOptions& opt, const FireObserver& observer) {
+thread_local FireWork t_work;
+
+FireResult minimize(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_mass,
+                    const FireOptions& opt, const FireObserver& observer) {
   FireResult res;
   const int n = static_cast<int>(q.size());
   Eigen::VectorXd v = Eigen::VectorXd::Zero(n), g(n);
@@ -43,5 +47,19 @@ FireResult fire_minimize(const GradientObjective& f, Eigen::VectorXd& q, const E
     q += dt * v;
   }
 }
+
+}  // namespace
+
+FireResult fire_minimize(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_mass,
+                         const FireOptions& opt, const FireObserver& observer) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const FireResult res = minimize(f, q, inv_mass, opt, observer);
+  t_work.calls += 1;
+  t_work.iterations += res.iterations;
+  t_work.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+FireWork fire_work() { return t_work; }
 
 }  // namespace phigamma

@@ -45,4 +45,14 @@ using FireObserver = std::function<bool(long, double, double)>;
 FireResult fire_minimize(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_mass,
                          const FireOptions& opt, const FireObserver& observer = {});
 
+/// FIRE work done on the calling thread so far: calls of fire_minimize, their iterations (one
+/// gradient evaluation each) and the wall time spent inside them. Benchmarks difference two
+/// readings to tell how much of a computation is FIRE (bench_map).
+struct FireWork {
+  long calls = 0;
+  long iterations = 0;
+  double seconds = 0;
+};
+FireWork fire_work();
+
 }  // namespace phigamma

@@ -1,9 +1,11 @@
 // Tests of src/minimize/fire.cpp: convergence on a stiff anisotropic quadratic, the iteration cap and
-// observer as statuses, and the energy criterion on an unjammed disk state.
+// observer as statuses, the per-thread work account, and the energy criterion on an unjammed disk
+// state.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include <Eigen/QR>
 
@@ -87,6 +89,30 @@ TEST(Fire, ObserverCanStopTheRun) {
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(q, Eigen::VectorXd::Zero(n));
+}
+
+TEST(Fire, WorkOfTheCallingThreadIsCountedCallByCall) {
+  const int n = 12;
+  const Quadratic f(n);
+  const FireWork w0 = fire_work();
+  long iterations = 0;
+  for (long cap : {10L, 25L}) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+    FireOptions opt;
+    opt.max_iterations = cap;
+    iterations += fire_minimize(f.objective(), q, Eigen::VectorXd::Ones(n), opt).iterations;
+  }
+  const FireWork w1 = fire_work();
+  EXPECT_EQ(w1.calls - w0.calls, 2);
+  EXPECT_EQ(w1.iterations - w0.iterations, iterations);
+  EXPECT_EQ(iterations, 35);
+  EXPECT_GT(w1.seconds, w0.seconds);
+  // Another thread has its own account, untouched by this one's calls.
+  FireWork other{-1, -1, -1};
+  std::thread([&] { other = fire_work(); }).join();
+  EXPECT_EQ(other.calls, 0);
+  EXPECT_EQ(other.iterations, 0);
+  EXPECT_EQ(other.seconds, 0.0);
 }
 
 TEST(Fire, UnjammedDiskStateRelaxesByTheEnergyCriterion) {
