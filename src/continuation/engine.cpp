@@ -1011,12 +1011,36 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
     // if the path closes it, its test function starts past the boundary (value < -eps) and
     // the crossing is never seen (N = 16, R = 2, P = 1e-3, seed 3: an overlap of 2e-14 grew
     // to 6e-3 on one family). Then the family is re-derived keeping every touching term.
+    // The same holds a pair of the family that the corrector has pulled into tension, past its
+    // contact_open boundary: re-derived, the family loses it. Where that family is unstable, the
+    // state is a saddle of the true energy that FIRE stopped on within its tolerance (R = 2 P_end
+    // map of seed 10, gamma = 0.628954: a contact_open jump relaxed back onto its own network,
+    // the pair in tension by 1e-12 in distance and lambda_min -1.3e-7 without it; the line
+    // followed the tensile family to gamma = 0.6407, P up to 1.2 % above P0), and it is stepped
+    // off as the other saddles are.
     if (!starts_valid(make_point(corrected))) {
-      try_family(FrozenNetwork::of_state(corrected, 0.0, m_opt.linear_algebra), [&](const Packing& q) {
-        return m_fam->stability(q, m_opt.kind, m_fam->evaluate(q)) > 0 && starts_valid(make_point(q));
+      const FrozenNetwork touching = FrozenNetwork::of_state(corrected, 0.0, m_opt.linear_algebra);
+      std::optional<Packing> saddle_state;
+      try_family(touching, [&](const Packing& q) {
+        const double s = m_fam->stability(q, m_opt.kind, m_fam->evaluate(q));
+        if (!(s > 0)) saddle_state = q;
+        return s > 0 && starts_valid(make_point(q));
       });
+      if (saddle_state) {
+        set_family(touching);
+        past = *saddle_state;
+        m_res.message = "no stable family after a jump change";
+        return Settled::saddle;
+      }
     }
-    past = corrected;
+    // The corrector and the pressure restoration move the backbone with the rattlers frozen (or
+    // carried affinely), which can leave a rattler overlapping its cage: settled there as at
+    // every accepted step, so that the family's first state is force balanced with the true
+    // energy (R = 2 P_end map of seed 6, gamma = 0.462708: max |force| 1.5e-9, P 8e-4 above P0).
+    Point settled;
+    settled.p = std::move(corrected);
+    relax_rattlers(settled);
+    past = std::move(settled.p);
     m_res.message.clear();
     return Settled::stable;
   }

@@ -592,5 +592,67 @@ TEST(Engine, AStepWhoseEventStateIsPastAnotherBoundaryIsRetriedShorter) {
   st.print("double_crossing");
 }
 
+// N = 6, R = 2 P_end map of seed 10 (41 x 101 grid, the README's P_end ratio), its jamming line at
+// P0 = 1e-7: the state after the contact_open at gamma = 0.628052. At 0.628954 another contact
+// opens as a jump, and FIRE on the enthalpy relaxes back onto the old network with that pair
+// 1e-12 into tension; without the pair the network is unstable (lambda_min -1.3e-7): a saddle of
+// the true energy. The line used to follow the tensile family to gamma = 0.6407 (max |force|
+// up to 1.9e-8, P 1.2 % above P0).
+Packing tensile_start_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.10edbcab1fcbp+2, 0x1.41900bc6d2119p-1,
+      {0x1.4cdb29a828c32p+2, 0x1.30df80c727172p+1, -0x1.2363d8979bc9fp+2, 0x1.e10b116540cb6p+1,
+       0x1.470776bdf1011p+1, 0x1.83585682704bap-1, 0x1.365a233c6012dp+2, 0x1.0d440a12a18e3p+2,
+       -0x1.fff7a0c0ffddfp+0, 0x1.f08722d5affbap+1, 0x1.71805679d3fa2p-1, -0x1.4d9c00d0787d3p+2,
+       0x1.156eeeffddc27p+1, 0x1.2465f9a24eb52p+1, 0x1.baef731cac59ep+0, 0x1.c361e762fa963p-1,
+       0x1.401daa51061f8p-4, -0x1.053e7d270aa21p+1});
+}
+
+TEST(Engine, AJumpThatSettlesOnATensilePairStepsOffTheSaddleWithoutIt) {
+  const PathResult r = follow_path(tensile_start_state(),
+                                   test::path_options(PathKind::pressure, 1e-7, 0.638, {0.634, 0.638}, SampleDetail::basic));
+  ASSERT_TRUE(r.completed) << r.message;
+  const auto jump = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& e) { return !e.point; });
+  ASSERT_NE(jump, r.events.end());
+  EXPECT_NEAR(jump->gamma, 0.628953, 1e-6);
+  // The family after the jump is a new one, not the old network with a pair in tension.
+  EXPECT_NE(r.families[jump->family_after].signature, r.families[jump->family_before].signature);
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, "tensile_start", st, test::check_balance);
+  st.print("tensile_start");
+  // P at P0 to the corrector's tolerance (1e-10 P0 + 2e-15), where the tensile family was 1e-9 .. 1e-7 off.
+  for (const FamilyRecord& f : r.families) {
+    for (const Sample& s : f.samples) EXPECT_NEAR(s.P, 1e-7, 3e-15) << "sample at gamma " << s.gamma;
+  }
+}
+
+// N = 6, R = 2 P_end map of seed 6, its jamming line at P0 = 1e-7: the state at the contact_open
+// jump of gamma = 0.462707, with a rattler. From here the path meets two jumps that keep the
+// network; after the second (0.462708) the family keeps the rattler, and its corrector and the
+// pressure restoration moved the backbone with the rattler frozen, which left it overlapping its
+// cage: max |force| 5.2e-10 with the true energy (on the map's line, 1.5e-9 and P 8e-4 above P0).
+Packing rattler_after_jump_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.0e9cce389e78cp+2, 0x1.d9cff84c3a801p-2,
+      {0x1.7e0fe5ae63c47p+2, 0x1.c56dc42542e03p+1, -0x1.cca68d359df82p-1, 0x1.905adf2c2ceb5p+1,
+       0x1.1382292a18d87p+2, -0x1.5303ef5b898c5p+1, 0x1.ab6a672adb33fp-2, 0x1.9cff4eccdb917p-1,
+       -0x1.5303f22eb3982p+1, 0x1.287ee5084bd74p+2, 0x1.14b9577b90382p+1, -0x1.5303f4e8bc5bap+1,
+       0x1.ef786caf728fp+1, 0x1.abc13912667dap+1, 0x1.f8de277438a0fp-2, 0x1.55b16906ef1bbp+1,
+       0x1.5cd89fdc99ecfp+0, -0x1.0be92ee6c56b2p+0});
+}
+
+TEST(Engine, TheRattlersOfTheFamilyAfterAJumpAreSettledInTheirCage) {
+  EngineOptions o = test::path_options(PathKind::pressure, 1e-7, 0.46275, {0.46275}, SampleDetail::basic);
+  const PathResult r = follow_path(rattler_after_jump_state(), o);
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_EQ(r.events.size(), 2u);
+  EXPECT_FALSE(r.events[1].point);
+  EXPECT_NEAR(r.events[1].gamma, 0.462708, 1e-6);
+  ASSERT_GT(r.families[r.events[1].family_after].samples.front().rattlers, 0) << "the test is about a family with a rattler";
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, "rattler_after_jump", st, test::check_balance);
+  st.print("rattler_after_jump");
+}
+
 }  // namespace
 }  // namespace phigamma
