@@ -164,6 +164,8 @@ class Engine {
   /// the instability test function is NaN (no lambda_min: the root finder of a term's event needs
   /// only that term's value and rate).
   Point make_point(Packing p, bool with_stability = true);
+  /// The point of p on family fam, whose evaluation at p is e.
+  Point point_on(const FrozenNetwork& fam, Packing p, FrozenEvaluation e, bool with_stability) const;
   bool balanced(const Packing& p) const { return balanced_state(p, &m_fam->floppy().rattler); }
   /// How far p is from a state of the path with the true energy: max |force| (rattlers aside)
   /// over the largest contact force, and for pressure paths also |P - P_t| / P_t.
@@ -451,11 +453,16 @@ bool Engine::interpolated_samples(const Point& cur, const Point& nxt, const std:
 }
 
 Point Engine::make_point(Packing p, bool with_stability) {
+  FrozenEvaluation e = evaluation(p);
+  return point_on(*m_fam, std::move(p), std::move(e), with_stability);
+}
+
+Point Engine::point_on(const FrozenNetwork& fam, Packing p, FrozenEvaluation e, bool with_stability) const {
   Point pt;
   pt.tau = path_parameter(p, m_opt.kind);
-  pt.e = evaluation(p);
-  pt.t = m_fam->tangent(p, m_opt.kind, pt.e, with_stability);
-  pt.tests = test_functions(p, *m_fam, pt.e, pt.t);
+  pt.e = std::move(e);
+  pt.t = fam.tangent(p, m_opt.kind, pt.e, with_stability);
+  pt.tests = test_functions(p, fam, pt.e, pt.t);
   pt.p = std::move(p);
   return pt;
 }
@@ -810,7 +817,12 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
     fam2 = FrozenNetwork(touching, std::move(backbone), std::move(floppy), m_opt.linear_algebra);
   }
   const bool stable = fam2.stability(touching, m_opt.kind, fam2.evaluate(touching)) > 1e-12;
-  const bool point = stable && fam2.correct(touching, m_opt.kind, m_opt.P_target).converged;
+  // The new network takes every pair within 1e-9 sigma of touching, and the corrector can pull
+  // one that does not touch into tension, past its contact_open boundary: then the state is no
+  // state of that family, and the caging is a jump (R = 2 P_end map of seed 14, gamma =
+  // 0.354943: a pair 1.4e-11 into tension, max |force| 9.9e-12 with the true energy).
+  const bool point = stable && fam2.correct(touching, m_opt.kind, m_opt.P_target).converged &&
+                     starts_valid(point_on(fam2, touching, fam2.evaluate(touching), false));
   if (point) {
     // A rattler pressed on its cage that stays a rattler changes no term of the network: the
     // family goes on (the disk map recorded 9 such "point changes" that changed nothing, and

@@ -654,5 +654,32 @@ TEST(Engine, TheRattlersOfTheFamilyAfterAJumpAreSettledInTheirCage) {
   st.print("rattler_after_jump");
 }
 
+// N = 6, R = 2 P_end map of seed 14, its jamming line at P0 = 1e-7: the state where a rattler is
+// caged (gamma = 0.354943). The caging's network took a pair 1e-9 sigma short of touching, which
+// the corrector pulled 1.4e-11 into tension; the caging was recorded as a point change with 5
+// terms added and a first state of max |force| 6.4e-12 with the true energy.
+Packing tensile_caging_state() {
+  return test::stored_circulo_lines(
+      2.0, 0x1.1047fcae22bc4p+2, 0x1.6b760eba62b03p-2,
+      {0x1.6d0ef705603b5p+1, 0x1.5ec49601cdc71p+1, 0x1.0ccfb26120106p+0, 0x1.1cb7dd7b2478fp+2,
+       0x1.b67dd2358637ap+1, -0x1.2d75880e1e705p+1, 0x1.726ed62de23a5p-3, 0x1.5a9a28851d011p-1,
+       -0x1.0bb7da29dae5cp+1, 0x1.8a93e5bab23b8p+1, 0x1.3f70a4550f6a9p+2, -0x1.f39951c6722dbp+0,
+       0x1.b5367632a2f99p+1, 0x1.4fb0a77b4c435p+0, -0x1.0bb7da2c05f9dp+1, 0x1.545ff37ceec3dp+0,
+       0x1.6ea88c0af644ap+1, 0x1.92a8c3536f5fep-1});
+}
+
+TEST(Engine, ARattlerCagingThatPullsAPairIntoTensionIsAJump) {
+  const PathResult r = follow_path(tensile_caging_state(),
+                                   test::path_options(PathKind::pressure, 1e-7, 0.3551, {0.3551}, SampleDetail::basic));
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_GE(r.events.size(), 1u);
+  EXPECT_EQ(r.events[0].kind, EventKind::contact_close);
+  EXPECT_NEAR(r.events[0].gamma, 0.354942541, 1e-8);
+  EXPECT_FALSE(r.events[0].point);
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, "tensile_caging", st, test::check_balance);
+  st.print("tensile_caging");
+}
+
 }  // namespace
 }  // namespace phigamma
