@@ -45,9 +45,10 @@ using FireObserver = std::function<bool(long, double, double)>;
 FireResult fire_minimize(const GradientObjective& f, Eigen::VectorXd& q, const Eigen::VectorXd& inv_mass,
                          const FireOptions& opt, const FireObserver& observer = {});
 
-/// FIRE work done on the calling thread so far: calls of fire_minimize, their iterations (one
-/// gradient evaluation each) and the wall time spent inside them. Benchmarks difference two
-/// readings to tell how much of a computation is FIRE (bench_map).
+/// FIRE work done on the calling thread so far: calls of fire_minimize, their iterations
+/// (FireResult::iterations summed; a call evaluates the gradient once more than that) and the
+/// wall time spent inside them. Benchmarks difference two readings to tell how much of a
+/// computation is FIRE (bench_map).
 struct FireWork {
   long calls = 0;
   long iterations = 0;
