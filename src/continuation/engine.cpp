@@ -1049,6 +1049,7 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
     // carried affinely), which can leave a rattler overlapping its cage: settled there as at
     // every accepted step, so that the family's first state is force balanced with the true
     // energy (R = 2 P_end map of seed 6, gamma = 0.462708: max |force| 1.5e-9, P 8e-4 above P0).
+    // One that no longer fits is caged from the first step on, as after any accepted state.
     Point settled;
     settled.p = std::move(corrected);
     relax_rattlers(settled);
