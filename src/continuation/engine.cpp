@@ -253,7 +253,7 @@ class Engine {
   /// The change at ev (test functions `set` at their roots) and the state after it; false if the
   /// path ends there. `slider_loaded`: see EventRecord::slider_loaded.
   bool resolve(const Point& ev, const std::vector<TestFunction>& set, Point& next, bool slider_loaded = false);
-  bool relax_rattlers(Point& pt);
+  bool relax_rattlers(Packing& p);
   /// Relax from `past` (just past a jump change) onto a stable family, which becomes the current
   /// one; false if none is found (message set) or the packing unjammed (m_res.unjammed).
   bool relax_after_jump(Packing& past);
@@ -733,44 +733,44 @@ bool hermite_dips(double g0, double r0, double g1, double r1, double h) {
   return false;
 }
 
-bool Engine::relax_rattlers(Point& pt) {
+bool Engine::relax_rattlers(Packing& p) {
   // Rattlers are frozen in the family problem; push them out of any overlap with all other
   // particles held fixed (they carry no load, so the backbone is unaffected).
   const auto& rattler = m_fam->floppy().rattler;
   if (std::none_of(rattler.begin(), rattler.end(), [](char r) { return r != 0; })) return true;
-  const auto terms = active_terms(pt.p, find_pair_images(pt.p, 0.0, PairSearch::automatic), false);
+  const auto terms = active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false);
   bool touched = false;
   for (const Term& t : terms) touched |= rattler[t.key.A] || rattler[t.key.B];
   if (!touched) return true;
   NeighbourList nl;
-  Eigen::VectorXd inv_m = inverse_masses(pt.p);
-  for (int i = 0; i < pt.p.N(); ++i) {
+  Eigen::VectorXd inv_m = inverse_masses(p);
+  for (int i = 0; i < p.N(); ++i) {
     if (rattler[i]) continue;
-    inv_m[pt.p.dof_x(i)] = inv_m[pt.p.dof_y(i)] = 0;
-    if (pt.p.dof_theta(i) >= 0) inv_m[pt.p.dof_theta(i)] = 0;
+    inv_m[p.dof_x(i)] = inv_m[p.dof_y(i)] = 0;
+    if (p.dof_theta(i) >= 0) inv_m[p.dof_theta(i)] = 0;
   }
   // Only the rattlers move, so the energy that is left is the energy of the caged rattlers.
-  const double U_backbone = m_fam->evaluate(pt.p).U;
+  const double U_backbone = m_fam->evaluate(p).U;
   FireOptions fo;
   fo.force_tol = 1e-14;
   fo.max_iterations = 200000;
-  Eigen::VectorXd q = pt.p.q;
-  auto f = gradient_objective(pt.p, nl);
+  Eigen::VectorXd q = p.q;
+  auto f = gradient_objective(p, nl);
   auto masked = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     const double u = f(x, g);
     g = g.cwiseProduct(inv_m.cwiseSign());  // forces on frozen particles do not count
     return u;
   };
-  fo.energy_tol = U_backbone + 1e-28 * pt.p.N();
+  fo.energy_tol = U_backbone + 1e-28 * p.N();
   fire_minimize(masked, q, inv_m, fo);
-  pt.p.q = q;
+  p.q = q;
   // The rattlers fit if their own contacts carry no energy (to overlaps ~1e-14): summed over
   // those terms alone, not as U - U_backbone, whose round-off (~1e-16 U) allowed 1e-10 overlaps.
   std::vector<Term> caged;
-  for (Term& t : active_terms(pt.p, find_pair_images(pt.p, 0.0, PairSearch::automatic), false)) {
+  for (Term& t : active_terms(p, find_pair_images(p, 0.0, PairSearch::automatic), false)) {
     if (rattler[t.key.A] || rattler[t.key.B]) caged.push_back(std::move(t));
   }
-  return energy(caged) < 1e-28 * pt.p.N();
+  return energy(caged) < 1e-28 * p.N();
 }
 
 bool Engine::cage_rattler(Point& cur, const Point& caged) {
@@ -789,7 +789,7 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
       p->set_theta(i, at_lo.p.theta(i));
     }
     Point pm = make_point(*p);
-    if (relax_rattlers(pm)) {
+    if (relax_rattlers(pm.p)) {
       lo = mid;
       at_lo = std::move(pm);
     } else {
@@ -821,8 +821,9 @@ bool Engine::cage_rattler(Point& cur, const Point& caged) {
   // one that does not touch into tension, past its contact_open boundary: then the state is no
   // state of that family, and the caging is a jump (R = 2 P_end map of seed 14, gamma =
   // 0.354943: a pair 1.4e-11 into tension, max |force| 9.9e-12 with the true energy).
-  const bool point = stable && fam2.correct(touching, m_opt.kind, m_opt.P_target).converged &&
-                     starts_valid(point_on(fam2, touching, fam2.evaluate(touching), false));
+  FrozenEvaluation at_end;  // the corrector's evaluation of its final state
+  const bool point = stable && fam2.correct(touching, m_opt.kind, m_opt.P_target, &at_end).converged &&
+                     starts_valid(point_on(fam2, touching, std::move(at_end), false));
   if (point) {
     // A rattler pressed on its cage that stays a rattler changes no term of the network: the
     // family goes on (the disk map recorded 9 such "point changes" that changed nothing, and
@@ -1050,10 +1051,8 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
     // every accepted step, so that the family's first state is force balanced with the true
     // energy (R = 2 P_end map of seed 6, gamma = 0.462708: max |force| 1.5e-9, P 8e-4 above P0).
     // One that no longer fits is caged from the first step on, as after any accepted state.
-    Point settled;
-    settled.p = std::move(corrected);
-    relax_rattlers(settled);
-    past = std::move(settled.p);
+    relax_rattlers(corrected);
+    past = corrected;
     m_res.message.clear();
     return Settled::stable;
   }
@@ -1254,7 +1253,7 @@ std::optional<Point> Engine::start_point(const Packing& start) {
   }
   // Rattlers are frozen by the corrector, which moves their cage (P is restored to P_t): let them
   // settle in it, as at every accepted step.
-  if (!relax_rattlers(cur)) {
+  if (!relax_rattlers(cur.p)) {
     m_res.message = "a rattler of the start state does not fit its cage at P_t";
     m_res.final_state = cur.p;
     return std::nullopt;
@@ -1373,7 +1372,7 @@ void Engine::sample_before(const Point& cur, const Point& ev) {
   while (m_next_sample < m_samples.size() && m_dir * (m_samples[m_next_sample] - ev.tau) < 0) {
     if (const auto sp = solve_at(cur, m_samples[m_next_sample])) {
       Point lp = light_point(*sp, m_samples[m_next_sample]);
-      relax_rattlers(lp);
+      relax_rattlers(lp.p);
       record_sample(lp);
     }
     ++m_next_sample;
@@ -1529,7 +1528,7 @@ PathResult Engine::run(const Packing& start) {
       ++m_res.steps;
       m_prev_lambda = instability_value(cur);
       m_prev_tau = cur.tau;
-      if (!relax_rattlers(nxt)) {
+      if (!relax_rattlers(nxt.p)) {
         // A rattler is caged somewhere in (cur, nxt]: locate the first state where it can no
         // longer escape (bisection), and let it join the network there.
         if (!cage_rattler(cur, nxt)) break;
@@ -1594,7 +1593,7 @@ PathResult Engine::run(const Packing& start) {
     }
     // The corrector carries rattlers affinely: settle them in their cage, as at accepted steps.
     // One that no longer fits there was caged before the event: that comes first.
-    if (!relax_rattlers(ev)) {
+    if (!relax_rattlers(ev.p)) {
       if (!cage_rattler(cur, ev)) break;
       h = m_opt.max_step;
       continue;

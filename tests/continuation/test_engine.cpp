@@ -561,6 +561,14 @@ TEST(Engine, AnEventIsLocatedInsideTheStepThatCrossedIt) {
   EXPECT_TRUE(sampled) << "no sample at gamma = 0.0375";
 }
 
+/// The events of a jamming-line path at P0 = 1e-7 from a stored state: every state before and
+/// after them force balanced with the true energy (the stored-state tests below).
+void check_balanced_events(const PathResult& r, const std::string& label) {
+  test::EventStats st;
+  test::check_events(r, PathKind::pressure, 1e-7, label, st, test::check_balance);
+  st.print(label);
+}
+
 // N = 6, R = 2 map of seed 3 (21 x 41 grid), its jamming line at P0 = 1e-7: the state after the
 // contact_open at gamma = 0.472861. One step of 1e-2 from here crosses 24 test functions, and
 // three contacts of the network open and close again inside it: the event the step located
@@ -587,9 +595,7 @@ TEST(Engine, AStepWhoseEventStateIsPastAnotherBoundaryIsRetriedShorter) {
   EXPECT_EQ(r.events[1].kind, EventKind::contact_open);
   EXPECT_FALSE(r.events[1].point);
   EXPECT_NEAR(r.events[1].gamma, 0.477220853, 1e-8);
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "double_crossing", st, test::check_balance);
-  st.print("double_crossing");
+  check_balanced_events(r, "double_crossing");
 }
 
 // N = 6, R = 2 P_end map of seed 10 (41 x 101 grid, the README's P_end ratio), its jamming line at
@@ -617,9 +623,7 @@ TEST(Engine, AJumpThatSettlesOnATensilePairStepsOffTheSaddleWithoutIt) {
   EXPECT_NEAR(jump->gamma, 0.628953, 1e-6);
   // The family after the jump is a new one, not the old network with a pair in tension.
   EXPECT_NE(r.families[jump->family_after].signature, r.families[jump->family_before].signature);
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "tensile_start", st, test::check_balance);
-  st.print("tensile_start");
+  check_balanced_events(r, "tensile_start");
   // P at P0 to the corrector's tolerance (1e-10 P0 + 2e-15), where the tensile family was 1e-9 .. 1e-7 off.
   for (const FamilyRecord& f : r.families) {
     for (const Sample& s : f.samples) EXPECT_NEAR(s.P, 1e-7, 3e-15) << "sample at gamma " << s.gamma;
@@ -649,9 +653,7 @@ TEST(Engine, TheRattlersOfTheFamilyAfterAJumpAreSettledInTheirCage) {
   EXPECT_FALSE(r.events[1].point);
   EXPECT_NEAR(r.events[1].gamma, 0.462708, 1e-6);
   ASSERT_GT(r.families[r.events[1].family_after].samples.front().rattlers, 0) << "the test is about a family with a rattler";
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "rattler_after_jump", st, test::check_balance);
-  st.print("rattler_after_jump");
+  check_balanced_events(r, "rattler_after_jump");
 }
 
 // N = 6, R = 2 P_end map of seed 14, its jamming line at P0 = 1e-7: the state where a rattler is
@@ -676,9 +678,7 @@ TEST(Engine, ARattlerCagingThatPullsAPairIntoTensionIsAJump) {
   EXPECT_EQ(r.events[0].kind, EventKind::contact_close);
   EXPECT_NEAR(r.events[0].gamma, 0.354942541, 1e-8);
   EXPECT_FALSE(r.events[0].point);
-  test::EventStats st;
-  test::check_events(r, PathKind::pressure, 1e-7, "tensile_caging", st, test::check_balance);
-  st.print("tensile_caging");
+  check_balanced_events(r, "tensile_caging");
 }
 
 }  // namespace
