@@ -26,15 +26,15 @@ class JsonConfig {
     if (!m_json.contains(key) || m_json[key].is_null()) return fallback;
     const nlohmann::json& v = m_json[key];
     if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      if (!v.is_number_integer()) throw std::runtime_error(m_what + ": '" + key + "' must be an integer");
+      if (!v.is_number_integer()) fail(std::string("'") + key + "' must be an integer");
       const bool in_range = v.is_number_unsigned() ? std::in_range<T>(v.get<std::uint64_t>())
                                                    : std::in_range<T>(v.get<std::int64_t>());
-      if (!in_range) throw std::runtime_error(m_what + ": '" + key + "' is out of range");
+      if (!in_range) fail(std::string("'") + key + "' is out of range");
     }
     try {
       return v.get<T>();
     } catch (const nlohmann::json::exception&) {
-      throw std::runtime_error(m_what + ": '" + key + "' has the wrong type");
+      fail(std::string("'") + key + "' has the wrong type");
     }
   }
 

@@ -47,6 +47,9 @@ TEST(io_MapConfig, RejectsANonIntegerOrOutOfRangeIntegerKey) {
   EXPECT_NE(error_of(R"({"N": 4294967302})").find("'N' is out of range"), std::string::npos);
   EXPECT_NE(error_of(R"({"seed": -3})").find("'seed' is out of range"), std::string::npos);
   EXPECT_NE(error_of(R"({"R": "2"})").find("'R' has the wrong type"), std::string::npos);
+  // Each message names the file, as the other config errors do.
+  for (const char* json : {R"({"N": 6.5})", R"({"seed": -3})", R"({"R": "2"})"})
+    EXPECT_EQ(error_of(json).rfind("map config '" + dir.file("map.json") + "': ", 0), 0u) << error_of(json);
   const std::string path = dir.file("map.json");
   test::write_text(path, R"({"N": 8, "seed": 18446744073709551615, "R": 1})");
   const MapConfig c = read_map_config(path);
