@@ -54,6 +54,9 @@ add_library(phigamma_core
   continuation/test_functions.cpp
   continuation/stress_dilatancy.cpp
   continuation/engine.cpp
+  continuation/engine_family.cpp
+  continuation/engine_events.cpp
+  continuation/engine_jumps.cpp
   continuation/stepper.cpp
   continuation/compression_path.cpp
   maps/phi_gamma_map.cpp
