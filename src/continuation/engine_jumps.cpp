@@ -169,13 +169,16 @@ Engine::Settled Engine::settle_after_jump(Packing& past, int method) {
     // map of seed 10, gamma = 0.628954: a contact_open jump relaxed back onto its own network,
     // the pair in tension by 1e-12 in distance and lambda_min -1.3e-7 without it; the line
     // followed the tensile family to gamma = 0.6407, P up to 1.2 % above P0), and it is stepped
-    // off as the other saddles are.
+    // off as the other saddles are. A saddle needs a negative lambda_min: where the family without
+    // the pair is singular (its stability matrix does not factorise, lambda_min -inf), there is
+    // no mode to step off along, and the family with the pair is kept (N = 64, R = 1.5, seed 56
+    // of n64_R15 at P = 2.6e-7: taken for a saddle, its relaxations stalled and the path ended).
     if (!starts_valid(make_point(corrected))) {
       const FrozenNetwork touching = FrozenNetwork::of_state(corrected, 0.0, m_opt.linear_algebra);
       std::optional<Packing> saddle_state;
       try_family(touching, [&](const Packing& q) {
         const double s = m_fam->stability(q, m_opt.kind, m_fam->evaluate(q));
-        if (!(s > 0)) saddle_state = q;
+        if (s < 0 && std::isfinite(s)) saddle_state = q;
         return s > 0 && starts_valid(make_point(q));
       });
       if (saddle_state) {

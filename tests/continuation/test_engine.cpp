@@ -681,5 +681,81 @@ TEST(Engine, ARattlerCagingThatPullsAPairIntoTensionIsAJump) {
   check_balanced_events(r, "tensile_caging");
 }
 
+// N = 64, R = 1.5, seed 56 of the n64_R15 ensemble: the state re-jammed at P0 = 1e-7 after its
+// path unjammed in a jump change at P = 1.12e-6. Compressed on, a contact closes at P = 2.62e-7
+// in a jump change; after the relaxation the corrector leaves one pair of the new family (260
+// terms) out of contact. Re-derived without it (259 terms), the family's stability matrix does
+// not factorise (lambda_min comes back -inf): no unstable mode to step off along, so no saddle.
+// Taken for one, the relaxations from it stalled (FIRE with the slides for its 2e6 iterations)
+// and the path ended there; the seed used to reach P = 1e-2.
+Packing singular_without_pair_state() {
+  return test::stored_circulo_lines(
+      1.5, 0x1.76f91debd8f96p+3, 0x0p+0,
+      {0x1.9812414cb85fcp+3, 0x1.7553fbdf228e5p+1, -0x1.242bc724172f8p+0, 0x1.55ec1569e4746p+3,
+       0x1.dc7159e4b6cdep+2, 0x1.2b5ee46cb80bdp-2, 0x1.3b1d44ef4c68fp+1, 0x1.dc2c5ce2a1795p+2,
+       0x1.3be186c3c5403p-3, 0x1.3a7a5aee032bfp+1, 0x1.3d875beeabc56p+3, -0x1.62966f909dc1ep+1,
+       0x1.a36a2cb85d5f2p+1, 0x1.60b0a17ea17c6p+3, 0x1.234f0a19f09b2p-2, 0x1.ffa6d5bd83d51p-1,
+       0x1.3e379b8066e29p+3, -0x1.d1bcf2cfceadap-2, 0x1.273fd6f691151p+2, 0x1.2e2c1746055cp+3,
+       -0x1.f07d2ce905ba2p+0, 0x1.f6108fc16f97p+2, 0x1.8f31ea01d75b9p-1, -0x1.4ed24ff9937b2p+1,
+       0x1.24941556fef8p+3, 0x1.d77692d1675ecp-2, -0x1.651181ba1b502p+1, 0x1.3ef663620a826p-1,
+       0x1.e98a501bde63fp+2, 0x1.dab722ea80a5fp-2, 0x1.a99669cab09cfp+2, 0x1.421b7534a2a11p+3,
+       0x1.3ae0f6bc27974p+1, 0x1.48932e7f87cb6p+3, 0x1.96afc8687e194p+1, 0x1.bccdd1a37c3dfp+0,
+       0x1.3a196524f55b3p+2, 0x1.4b21d6e9e6ef9p+2, 0x1.323a96f48635ep+1, 0x1.cca26c2558b9bp+2,
+       0x1.1e4184f98c887p+3, -0x1.4863a9cad164ap+1, 0x1.2ae8b06d6762dp+3, 0x1.03c16dcacf03bp+3,
+       -0x1.134d260126abcp+2, 0x1.b73d9d4f3dad2p+2, -0x1.405863eadd252p-2, 0x1.3b0c4d0975d07p+0,
+       0x1.cc90798ed1a96p+1, 0x1.700d41f30881fp+1, -0x1.74a3b6fcf66abp+0, 0x1.d022d1cfdeab7p+1,
+       0x1.0da573060915p+3, 0x1.59477a360fe72p+0, 0x1.132a527db3a89p+3, 0x1.25a8b235ddfd7p+2,
+       0x1.317ecd59f15d1p+2, 0x1.fe26457b56de5p+1, 0x1.868703edad54cp+3, -0x1.6f8becb1ded98p+0,
+       0x1.78f266ab16949p+2, 0x1.2ca1adc21eb63p+3, 0x1.3ae0fa9cf7de7p+1, 0x1.d3f243c5b381ap+0,
+       0x1.5298e75b970efp+2, -0x1.fc2975df94f23p-1, 0x1.dbfcf4620dc9bp+1, 0x1.3cde483bf953p+3,
+       0x1.16006a224b652p+2, 0x1.9f08705b0196fp+1, 0x1.b41fc693da763p+0, 0x1.62a7a959c8da1p+1,
+       0x1.1e313903683b9p+2, 0x1.d5d9bb1ca440dp+0, -0x1.8db284e178bf3p+0, 0x1.01ba4cf239e78p+1,
+       0x1.7002e921171b8p+0, 0x1.906fa5e166b1ap+0, 0x1.e7fcf2925031dp+2, 0x1.088f0de69f129p+2,
+       0x1.a1bbc1c88a29ep+0, 0x1.6dc4a607672d9p+3, 0x1.347b34474c919p+1, 0x1.813547d11424ap+1,
+       0x1.34e9bafb3172ap+3, 0x1.aad7f78426c99p+2, -0x1.1016f0ff2cb6bp+2, 0x1.46fb4d22c604ep+3,
+       0x1.1370446307b56p+3, 0x1.fb4a404cef98cp+0, 0x1.7af369e6aa515p+1, 0x1.06437a6a3595ep-1,
+       0x1.c120f209a9381p+0, 0x1.e573effa9122ep+2, 0x1.c904df63c8997p+0, -0x1.4ed24f1026929p+1,
+       0x1.ce780e4699a2p+0, -0x1.bf08a14a13afep-2, -0x1.b9d59da06628ep+0, 0x1.4222be34cc246p+2,
+       0x1.5adc85cb8ac95p+3, -0x1.99b14056f621p-2, 0x1.003be3bb5bd49p+2, 0x1.adb26c1f38a29p+2,
+       0x1.13155495df1e9p+1, 0x1.ca4b0730a8cfap+1, 0x1.17758a1643233p+2, 0x1.049eb97ae0176p-2,
+       0x1.469d2ef7c1733p+2, 0x1.04186bfb2cb9bp+3, -0x1.6e3b907f2f2fep+1, 0x1.7aaae5510f42dp+2,
+       0x1.ef42deb16f99ap+0, -0x1.87255996b72a6p-1, 0x1.9fa4494f896d6p-1, 0x1.2f1a60c0268ep+0,
+       0x1.906f9dcbd57b4p+0, 0x1.22d2e8daa0532p-4, -0x1.6d00db4b62a05p-2, -0x1.09d6abbbf3f5ap-1,
+       0x1.170d36fc290e6p+3, 0x1.8af664cf55aa9p+1, 0x1.8ee9f5a4e3548p-2, 0x1.29ae021754269p+3,
+       0x1.cfada3e55d822p+0, 0x1.8ee9f0802f388p-2, 0x1.afeddfb75f58p+2, 0x1.89be60f8540b1p+1,
+       0x1.30565ae74062fp+1, 0x1.1cae310bead07p+3, 0x1.300d21402d4f5p+3, -0x1.60dc7ef961505p+1,
+       0x1.391ddc710cd59p+3, 0x1.6456df3dba572p+3, 0x1.6ed0fd6690877p-2, 0x1.5de317f42c6edp+3,
+       0x1.3fb0db49d6bf5p+3, -0x1.801484a13a53cp+1, 0x1.611df71f1df05p+3, 0x1.7b9e83b329baap+2,
+       -0x1.54f3f108c0b83p+0, 0x1.5fb4ce6d6411fp+2, 0x1.d9decc73fe347p-2, -0x1.c675069f5b67ep-2,
+       0x1.66e7b820a8546p+2, 0x1.9d1a68e303fbep+2, -0x1.68ce2f31f712cp+0, 0x1.6b2d83843a154p+3,
+       0x1.f311eb29bafb8p+1, -0x1.fc297af44f505p-1, 0x1.f30d91296d6a7p-1, 0x1.9eee8abb2473fp+2,
+       -0x1.56c8d368ef4c3p+1, 0x1.3909a60d50fe9p+3, 0x1.395b038450622p+2, 0x1.a1af6061f8043p+0,
+       0x1.b68835628bafbp+2, 0x1.d482d001a7a8ep+2, 0x1.fb4a317779982p+0, 0x1.79f31cc92e345p+3,
+       0x1.1786235cca659p+3, 0x1.d14f05830a4d6p+1, 0x1.a59c7144513e6p-1, 0x1.2893dda45aa06p+2,
+       0x1.131557b0eb4eep+1, 0x1.fd7568a9bcec6p+2, 0x1.5cc21a4b18fd5p+3, 0x1.3d6a0a4d20558p+0,
+       0x1.a025dbcaf7e75p+2, 0x1.3d1ebb5c850ecp+2, -0x1.29056134747fdp+1, 0x1.2005e5912a74ep+1,
+       0x1.9265d69628d9ap+1, -0x1.242bccca1f63cp+0, 0x1.08b6f79566355p+3, 0x1.805f37cb6e488p+2,
+       0x1.a4277eea8509fp+1, 0x1.5a96022c70ba7p+3, 0x1.0ecce9807bdfap+0, -0x1.4c5222c72e0c9p+1,
+       0x1.698666c2779cp+1, 0x1.7d65ae7af90dp+2, 0x1.131557e7cfdb1p+1, 0x1.0627f9fc9b5bdp+3,
+       0x1.eff28b7ccf7bdp+2, 0x1.fb4a37d3bc161p+0, 0x1.0cedb5722ac0ap+1, 0x1.13271e399e082p+3,
+       0x1.3be17553b68fap-3, 0x1.3e50f8527ebcep+2, 0x1.c3901ce3ad5e2p+1, 0x1.d98aff1ecc109p-1});
+}
+
+TEST(Engine, AJumpWhoseFamilyWithoutAPairIsSingularIsNoSaddle) {
+  EngineOptions o = test::path_options(PathKind::gamma, 0.0, 0.99, {}, SampleDetail::moduli);  // G_affine for the checks
+  o.stop_pressure = 3e-7;
+  const PathResult r = follow_path(singular_without_pair_state(), o);
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_EQ(r.events.size(), 1u);
+  const EventRecord& e = r.events[0];
+  EXPECT_EQ(e.kind, EventKind::contact_close);
+  EXPECT_FALSE(e.point);
+  EXPECT_NEAR(e.P, 2.6206844e-7, 1e-13);
+  EXPECT_NEAR(e.P_after, 6.793743e-7, 1e-13);
+  test::EventStats st;
+  test::check_events(r, PathKind::gamma, 0.0, "singular_without_pair", st);
+  st.print("singular_without_pair");
+}
+
 }  // namespace
 }  // namespace phigamma
